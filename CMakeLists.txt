@@ -32,6 +32,8 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+# Optional: with MPI, `granpack paper` under mpirun spreads its samples over the ranks.
+find_package(MPI COMPONENTS CXX)
 
 configure_file(src/version.hpp.in ${CMAKE_BINARY_DIR}/generated/granpack/version.hpp @ONLY)
 

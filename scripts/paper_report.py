@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """Write DIR/report.md and its figures from DIR/results.json and the per-sample analyses
 (DIR/<state>/s<k>.json) that `granpack paper` produced. Usage: paper_report.py DIR TARGETS."""
+import functools
 import glob
 import json
 import math
@@ -22,6 +23,7 @@ def dirname(s):
     return s.replace("'", "p")
 
 
+@functools.lru_cache(maxsize=None)
 def samples(state):
     files = sorted(glob.glob(os.path.join(out, dirname(state), "s*.json")))
     return [json.load(open(f)) for f in files if not f.endswith(".wall.json")]
@@ -34,48 +36,88 @@ def fmt(entry, scale=1.0, digits=4):
     return f"{m:.{digits}f} ± {s:.{digits}f} ({entry['samples']})"
 
 
+PRIMARY_TARGETS = {"Phi", "z_star", "x0_percent"}
+
+
+def is_pair(v):
+    return isinstance(v, list) and len(v) == 2 and all(isinstance(x, (int, float)) for x in v)
+
+
+def alternatives(state, key):
+    """The paper's other values of `key` (data/paper_targets.json `<key>_<where>`, e.g. B's
+    z_star_text, D's Phi_table_II) as (where, [value, error])."""
+    t = targets.get(state, {})
+    return [(k[len(key) + 1:].replace("_", " "), t[k]) for k in t
+            if k.startswith(key + "_") and k not in PRIMARY_TARGETS and is_pair(t[k])]
+
+
 def paper(state, key, digits=4):
     t = targets.get(state, {})
     if key not in t:
         return "-"
     v, e = t[key]
-    return f"{v:.{digits}f} ± {e:.{digits}f}"
+    text = f"{v:.{digits}f} ± {e:.{digits}f}"
+    for where, (v, e) in alternatives(state, key):
+        text += f"; {where}: {v:.{digits}f} ± {e:.{digits}f}"
+    return text
 
 
-def off(entry, state, key, scale=1.0):
-    t = targets.get(state, {})
-    if entry is None or key not in t:
-        return ""
-    v, e = t[key]
+def deviation(entry, target, scale):
+    v, e = target
     m, s = entry["mean"] * scale, entry["std"] * scale
     err = math.hypot(e, s / math.sqrt(max(entry["samples"], 1)))
     d = (m - v) / err if err > 0 else float("inf")
     return f"{d:+.1f}σ"
 
 
+def off(entry, state, key, scale=1.0):
+    t = targets.get(state, {})
+    if entry is None or key not in t:
+        return ""
+    text = deviation(entry, t[key], scale)
+    for where, target in alternatives(state, key):
+        text += f"; {where}: {deviation(entry, target, scale)}"
+    return text
+
+
 lines = [f"# granpack: the study of Agnolin & Roux (2007), n = {results['n']}", ""]
 lines += ["Ours: mean ± sample standard deviation (number of samples). Paper: table III and text "
-          "(`data/paper_targets.json`). The last column is (ours − paper) / the combined error "
-          "(paper's sample std and our standard error).", ""]
+          "(`data/paper_targets.json`); where the paper gives two values both are shown (the "
+          "second with where it comes from), and the deviation against each. A dev column is "
+          "(ours − paper) / the combined error (paper's sample std and our standard error). "
+          "Quantities without a paper value in the targets file are ours only.", ""]
+notes = [(s, targets[s]["note"]) for s in states if "note" in targets.get(s, {})]
+if notes:
+    lines += ["Notes on the paper's values:", ""] + [f"- {s}: {n}" for s, n in notes] + [""]
+stale = [(s, results["states"][s]["phi"]["samples"], len(samples(s))) for s in states
+         if "phi" in results["states"][s]
+         and results["states"][s]["phi"]["samples"] != len(samples(s))]
+if stale:
+    lines += ["results.json and the per-sample analyses differ in number ("
+              + ", ".join(f"{s}: {a} vs {b}" for s, a, b in stale) + "): the tables read "
+              "from results.json use its samples; the treatment II, classification, "
+              "friction-mobilisation and wall-time tables use every analysis now in the "
+              "directory.", ""]
 lines += ["## State summary", "",
+          "x0, x2 in % of the spheres; Z(2) = <N²>/<N>²; M1, M2 = mean |T|/N above, below <N>.", "",
           "| state | Phi (ours) | Phi (paper) | dev | z* (ours) | z* (paper) | dev | x0 % (ours) | "
-          "x0 % (paper) | dev | prepare wall s |",
-          "|---|---|---|---|---|---|---|---|---|---|---|"]
+          "x0 % (paper) | dev | x2 % | Z(2) | M1 | M2 |",
+          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
 for s in states:
     r = results["states"][s]
     lines.append(
         f"| {s} | {fmt(r.get('phi'))} | {paper(s, 'Phi')} | {off(r.get('phi'), s, 'Phi')} | "
         f"{fmt(r.get('z_star'), 1, 3)} | {paper(s, 'z_star', 3)} | {off(r.get('z_star'), s, 'z_star')} | "
         f"{fmt(r.get('x0'), 100, 2)} | {paper(s, 'x0_percent', 2)} | "
-        f"{off(r.get('x0'), s, 'x0_percent', 100)} | {fmt(r.get('wall_s'), 1, 0)} |")
-lines += ["", "## Contacts and forces", "",
-          "| state | x2 | Z(2) | Z(5/3) | X1 | M1 | M2 | ΔΦ rigid | h/N_f* | divalent mech. | "
+        f"{off(r.get('x0'), s, 'x0_percent', 100)} | {fmt(r.get('x2'), 100, 2)} | "
+        f"{fmt(r.get('Z2'))} | {fmt(r.get('M1'))} | {fmt(r.get('M2'))} |")
+lines += ["", "## Contacts, forces and rigidity", "",
+          "| state | Z(5/3) | X1 | ΔΦ rigid | h/N_f* | divalent mech. | "
           "identity holds | K1 pos. def. |",
-          "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+          "|---|---|---|---|---|---|---|---|"]
 for s in states:
     r = results["states"][s]
-    lines.append(f"| {s} | {fmt(r.get('x2'))} | {fmt(r.get('Z2'))} | {fmt(r.get('Z5_3'))} | "
-                 f"{fmt(r.get('X1'))} | {fmt(r.get('M1'))} | {fmt(r.get('M2'))} | "
+    lines.append(f"| {s} | {fmt(r.get('Z5_3'))} | {fmt(r.get('X1'))} | "
                  f"{fmt(r.get('delta_phi_rigid'), 1, 5)} | {fmt(r.get('h_over_Nf_backbone'))} | "
                  f"{fmt(r.get('divalent_mechanisms'), 1, 1)} | "
                  f"{fmt(r.get('rigidity_identity_holds'), 1, 2)} | "
@@ -86,12 +128,207 @@ lines += ["", "## Coordination fractions x_i (treatment I, %)", "",
 for s in states:
     r = results["states"][s]
     lines.append(f"| {s} | " + " | ".join(fmt(r.get(f"x_{i}"), 100, 2) for i in range(10)) + " |")
-lines += ["", "## Bond-orientational order (treatment I)", "",
-          "| state | d_c | Q6 global | <Q6 loc> | <Q4 loc> | x_cr | Z |", "|---|---|---|---|---|---|---|"]
+
+
+# Tables of the paper beyond the state summary: treatment II, crystalline order, (Q4, Q6)
+# classes, friction mobilisation, D variants, wall times. Quantities that results.json does
+# not aggregate are averaged here over the per-sample analyses (mean ± sample std).
+def sample_value(report, path):
+    cur = report
+    for k in path:
+        if isinstance(cur, dict) and k in cur:
+            cur = cur[k]
+        elif isinstance(cur, list) and isinstance(k, int) and 0 <= k < len(cur):
+            cur = cur[k]
+        else:
+            return None
+    if isinstance(cur, bool):
+        return 1.0 if cur else 0.0
+    return float(cur) if isinstance(cur, (int, float)) else None
+
+
+def stats(values):
+    v = [x for x in values if x is not None]
+    if not v:
+        return None
+    m = sum(v) / len(v)
+    s = math.sqrt(sum((x - m) ** 2 for x in v) / (len(v) - 1)) if len(v) > 1 else 0.0
+    return {"mean": m, "std": s, "samples": len(v)}
+
+
+def sample_stats(state, path, where=None):
+    """Mean ± std of one per-sample key over the samples for which `where(report)` holds."""
+    return stats([sample_value(r, path) for r in samples(state) if where is None or where(r)])
+
+
+def state_mu(state):
+    ss = samples(state)
+    mu = ss[0].get("mu") if ss else targets.get(state, {}).get("mu")
+    return mu
+
+
+def frictional(state):
+    mu = state_mu(state)
+    return mu is not None and mu != 0 and mu != 0.0
+
+
+def mu_text(state):
+    mu = state_mu(state)
+    return "∞" if mu == "inf" else ("-" if mu is None else f"{mu:g}")
+
+
+def order_keys(state):
+    return sorted(results["states"][state].get("order", {}).keys(), key=float)
+
+
+# Treatment II.
+lines += ["", "## Coordination under treatment II", ""]
+t2_states = [s for s in states if any("treatment_II" in r for r in samples(s))]
+if not t2_states:
+    lines.append("Treatment II (rattlers pushed onto the frozen backbone) was not run in this "
+                 "study: the per-sample analyses hold no `treatment_II`, so x_i(II) and z^II(0) "
+                 "are not reported.")
+else:
+    lines += ["x_i(II) in % of the n spheres; z^II(0) = 2 (N_c + rattler contacts)/n; the identity "
+              "z + 6 x_0 − 2 N_rr/n holds when each rattler rests on exactly 3 contacts.", "",
+              "| state | z^II(0) | z + 6 x0 − 2 N_rr/n | all rattlers rest | "
+              + " | ".join(f"x{i}(II)" for i in range(10)) + " |",
+              "|---|---|---|---|" + "---|" * 10]
+    for s in t2_states:
+        has = lambda r: "treatment_II" in r  # noqa: E731
+        xs = [fmt(sample_stats(s, ["treatment_II", "x_i", i], has), 100, 2) for i in range(10)]
+        lines.append(f"| {s} | {fmt(sample_stats(s, ['treatment_II', 'z_II0'], has), 1, 3)} | "
+                     f"{fmt(sample_stats(s, ['treatment_II', 'z_identity'], has), 1, 3)} | "
+                     f"{fmt(sample_stats(s, ['treatment_II', 'all_rest'], has), 1, 2)} | "
+                     + " | ".join(xs) + " |")
+
+# Crystalline order: the indicators of the table of the paper, per d_c.
+lines += ["", "## Crystalline-order indicators (treatment I)", "",
+          "Z: bonds (centre distance < d_c) per sphere; Z_cr the same for crystalline spheres "
+          "(≥ 7 crystalline bonds); <Q6 loc>_cr the mean of Q6 loc over crystalline spheres; "
+          "<n_cr> the mass-average size of crystalline clusters (spheres).", "",
+          "| state | d_c | Q6 global | <Q6 loc> | <Q4 loc> | x_cr | Z | Z_cr | <Q6 loc>_cr | <n_cr> |",
+          "|---|---|---|---|---|---|---|---|---|---|"]
 for s in states:
-    for dc, o in results["states"][s].get("order", {}).items():
+    for dc in order_keys(s):
+        o = results["states"][s]["order"][dc]
         lines.append(f"| {s} | {dc} | {fmt(o.get('Q6_global'))} | {fmt(o.get('Q6_local_mean'))} | "
-                     f"{fmt(o.get('Q4_local_mean'))} | {fmt(o.get('x_cr'))} | {fmt(o.get('Z'), 1, 3)} |")
+                     f"{fmt(o.get('Q4_local_mean'))} | {fmt(o.get('x_cr'))} | {fmt(o.get('Z'), 1, 3)} | "
+                     f"{fmt(o.get('Z_cr'), 1, 3)} | {fmt(o.get('Q6_crystalline_mean'))} | "
+                     f"{fmt(o.get('cluster_mass_average'), 1, 1)} |")
+
+# (Q4 loc, Q6 loc) classification. The disordered reference is the one of SPEC 7 for the
+# density class nearest to the state's Phi: dense (~0.637), ~0.626, ~0.596.
+DISORDERED_REFERENCES = [(0.637, "disordered_dense", "dense"),
+                         (0.626, "disordered_phi0.626", "Φ≈0.626"),
+                         (0.596, "disordered_phi0.596", "Φ≈0.596")]
+
+
+def disordered_reference(state):
+    phi = results["states"][state].get("phi") or sample_stats(state, ["phi"])
+    if phi is None:
+        return DISORDERED_REFERENCES[0]
+    return min(DISORDERED_REFERENCES, key=lambda r: abs(r[0] - phi["mean"]))
+
+
+lines += ["", "## (Q4 loc, Q6 loc) classification (treatment I, % of all spheres)", "",
+          "A sphere is in a class when |Q4 loc − Q4_ref| ≤ 0.05 and |Q6 loc − Q6_ref| ≤ 0.05: "
+          "fcc (0.191, 0.574), hcp (0.097, 0.485), and the most frequent disordered pair of SPEC 7 "
+          "for the state's density class (the reference nearest to its Φ; none is defined for "
+          "d_c = 1.35). Rest: in none of the three.", "",
+          "| state | d_c | fcc | hcp | disordered | disordered reference | rest |",
+          "|---|---|---|---|---|---|---|"]
+for s in states:
+    _, ref_key, ref_name = disordered_reference(s)
+    for dc in order_keys(s):
+        fr = ["order", dc, "fractions"]
+        fcc, hcp = sample_stats(s, fr + ["fcc"]), sample_stats(s, fr + ["hcp"])
+        dis = sample_stats(s, fr + [ref_key])
+        rest = None
+        if fcc and hcp and dis:
+            rest = stats([1.0 - sum(sample_value(r, fr + [k]) for k in ("fcc", "hcp", ref_key))
+                          for r in samples(s)
+                          if all(sample_value(r, fr + [k]) is not None
+                                 for k in ("fcc", "hcp", ref_key))])
+        lines.append(f"| {s} | {dc} | {fmt(fcc, 100, 2)} | {fmt(hcp, 100, 2)} | {fmt(dis, 100, 2)} | "
+                     f"{ref_name if dis else '-'} | {fmt(rest, 100, 2)} |")
+
+# Friction mobilisation (frictional states).
+fr_states = [s for s in states if frictional(s)]
+lines += ["", "## Friction mobilisation (frictional states)", ""]
+if not fr_states:
+    lines.append("No frictional state in this study.")
+else:
+    has_sliding = any(sample_value(r, ["forces", "sliding_fraction"]) is not None
+                      for s in fr_states for r in samples(s))
+    lines += ["Backbone contacts: all of them, and those of backbone spheres with exactly 2 or 3 "
+              "backbone contacts. <N> in units of P a² (N^(2), N^(3) for the 2-, 3-coordinated); "
+              "X1: fraction with N > <N> (the all-contact mean); M1, M2: mean |T|/N above, below "
+              "<N>; sliding: fraction with |T| ≥ (1 − 1e-6) μ N (none can slide at μ = ∞). A class "
+              "is averaged over the samples that have contacts in it."
+              + ("" if has_sliding else " The per-sample analyses of this study predate "
+                 "`forces.sliding_fraction`: re-analyse the samples to fill that column."), "",
+              "| state | μ | contacts | per sample | <N> | X1 | M1 | M2 | sliding % |",
+              "|---|---|---|---|---|---|---|---|---|"]
+    for s in fr_states:
+        for label, sub in (("all", []), ("of 2-coord. spheres", ["two"]),
+                           ("of 3-coord. spheres", ["three"])):
+            base = ["forces"] + sub
+            nonempty = lambda r, b=base: (sample_value(r, b + ["n_contacts"]) or 0) > 0  # noqa: E731
+            st = lambda k, b=base, w=nonempty: sample_stats(s, b + [k], w)  # noqa: E731
+            n_c = sample_stats(s, base + ["n_contacts"])
+            if n_c is not None and n_c["mean"] == 0:
+                lines.append(f"| {s} | {mu_text(s)} | {label} | 0 | - | - | - | - | - |")
+                continue
+            lines.append(f"| {s} | {mu_text(s)} | {label} | {fmt(n_c, 1, 0)} | "
+                         f"{fmt(st('mean_N'))} | {fmt(st('X_1'))} | {fmt(st('M_1'))} | "
+                         f"{fmt(st('M_2'))} | {fmt(st('sliding_fraction'), 100, 2)} |")
+
+# D-like variants of SPEC 6, beside the paper's D.
+VARIANTS = ["QS10", "QS100", "gas10", "gas100", "gas10-lowdamp"]
+variants = [v for v in VARIANTS if v in results["states"]]
+lines += ["", "## D variants (quasi-static compression, direct compression at 10 and 100 kPa)", ""]
+if not variants:
+    lines.append("Not run: the study holds none of " + ", ".join(VARIANTS) + ".")
+else:
+    lines += ["| state | P kPa | Φ | z* | x0 % | x2 % |", "|---|---|---|---|---|---|",
+              f"| D (paper) | {targets.get('D', {}).get('P_kPa', '-')} | {paper('D', 'Phi')} | "
+              f"{paper('D', 'z_star', 3)} | {paper('D', 'x0_percent', 2)} | - |"]
+    for s in (["D"] if "D" in results["states"] else []) + variants:
+        r = results["states"][s]
+        p_kpa = sample_stats(s, ["pressure_kPa"])
+        p_kpa = "-" if p_kpa is None else f"{p_kpa['mean']:g}"
+        lines.append(f"| {s} | {p_kpa} | "
+                     f"{fmt(r.get('phi'))} | {fmt(r.get('z_star'), 1, 3)} | "
+                     f"{fmt(r.get('x0'), 100, 2)} | {fmt(r.get('x2'), 100, 2)} |")
+
+# Wall time of each state (preparation of each sample, from DIR/<state>/s<k>.h5.wall.json).
+lines += ["", "## Wall time of each state", "",
+          f"Preparation (`granpack prepare` part of `granpack paper`) per sample, in seconds; "
+          f"{results.get('samples_per_state', '?')} samples requested per state.", "",
+          "| state | samples done | mean ± std | per sample (s1, s2, ...) | total h |",
+          "|---|---|---|---|---|"]
+
+
+def sample_number(path):
+    b = os.path.basename(path)
+    try:
+        return int(b[1:b.index(".")])
+    except ValueError:
+        return 0
+
+
+for s in states:
+    walls = []
+    for f in sorted(glob.glob(os.path.join(out, dirname(s), "s*.h5.wall.json")), key=sample_number):
+        try:
+            walls.append((sample_number(f), float(json.load(open(f))["prepare_wall_s"])))
+        except (OSError, ValueError, KeyError):
+            pass
+    w = stats([v for _, v in walls]) if walls else results["states"][s].get("wall_s")
+    per = ", ".join(f"s{k}: {v:.0f}" for k, v in walls) or "-"
+    total = f"{sum(v for _, v in walls) / 3600:.2f}" if walls else "-"
+    lines.append(f"| {s} | {len(samples(s))} | {fmt(w, 1, 0)} | {per} | {total} |")
 
 # Figures.
 figs = []
@@ -144,6 +381,62 @@ fig.tight_layout()
 fig.savefig(os.path.join(out, "z_h.png"), dpi=120)
 figs.append(("z(h) − z(0+), treatment III (sample 1)", "z_h.png"))
 
+
+def finite_size(results, out, lines, figs):
+    """The finite-size series (`granpack paper --sizes`): a table of Phi per state per n and the
+    figure phi_vs_n.png, Phi (mean ± sample std) against n^(-1/2) for every state present at
+    more than one n (the main n included), each with an unweighted straight-line fit
+    extrapolated to n^(-1/2) = 0. Appends to lines and figs; nothing without results["sizes"]."""
+    sizes = results.get("sizes") or {}
+    if not sizes:
+        return
+    by_n = {int(results["n"]): results["states"]}
+    for key, entry in sizes.items():
+        by_n[int(entry.get("n", key))] = entry.get("states", {})
+    ns = sorted(by_n)
+    names = []
+    for st in [name for n in ns for name in by_n[n]]:
+        if st not in names:
+            names.append(st)
+
+    def phi_at(st, n):
+        e = by_n[n].get(st, {}).get("phi")
+        return e if e and e.get("samples", 0) > 0 else None
+
+    fig, ax = plt.subplots(figsize=(6, 4))
+    rows, drawn = [], False
+    for st in names:
+        pts = [(n, phi_at(st, n)) for n in ns if phi_at(st, n)]
+        limit = "-"
+        if len(pts) >= 2:
+            x = [n ** -0.5 for n, _ in pts]
+            y = [e["mean"] for _, e in pts]
+            mx, my = sum(x) / len(x), sum(y) / len(y)
+            slope = sum((a - mx) * (b - my) for a, b in zip(x, y)) / sum((a - mx) ** 2 for a in x)
+            intercept = my - slope * mx
+            eb = ax.errorbar(x, y, yerr=[e["std"] for _, e in pts], fmt="o", capsize=3, label=st)
+            ax.plot([0.0, max(x)], [intercept, intercept + slope * max(x)], "--",
+                    color=eb[0].get_color())
+            limit = f"{intercept:.4f}"
+            drawn = True
+        rows.append(f"| {st} | " + " | ".join(fmt(phi_at(st, n)) for n in ns) + f" | {limit} |")
+    lines += ["", "## Finite size: Phi against n", "",
+              "Mean ± sample std (samples); n → ∞: straight line in n^(-1/2) through the sizes "
+              "(unweighted least squares), at n^(-1/2) = 0.", "",
+              "| state | " + " | ".join(f"n = {n}" for n in ns) + " | n → ∞ |",
+              "|---|" + "---|" * (len(ns) + 1)] + rows
+    if drawn:
+        ax.set_xlim(left=0.0)
+        ax.set_xlabel("n^(-1/2)")
+        ax.set_ylabel("Phi")
+        ax.legend()
+        fig.tight_layout()
+        fig.savefig(os.path.join(out, "phi_vs_n.png"), dpi=120)
+        figs.append(("Phi against n^(-1/2), fits extrapolated to n → ∞", "phi_vs_n.png"))
+    plt.close(fig)
+
+
+finite_size(results, out, lines, figs)
 lines += ["", "## Figures", ""]
 for title, f in figs:
     lines += [f"### {title}", "", f"![{title}]({f})", ""]

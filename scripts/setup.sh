@@ -6,7 +6,8 @@ cd "$(dirname "$0")/.."
 PACKAGES=(build-essential cmake pkg-config libeigen3-dev libsuitesparse-dev libhdf5-dev
           libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev libgtest-dev
           libgmock-dev libbenchmark-dev pybind11-dev python3-dev python3-numpy python3-h5py
-          python3-matplotlib libpng-dev clang-format)
+          python3-matplotlib libpng-dev clang-format libopenmpi-dev openmpi-bin
+          libopenblas0-serial)
 OPTIONAL=(lammps python3-vtk9)
 if [[ "${1:-}" != "--no-install" ]]; then
   missing=()

@@ -2,3 +2,13 @@
 add_test(NAME paper_small_preset
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/paper_preset.sh $<TARGET_FILE:granpack>)
 set_tests_properties(paper_small_preset PROPERTIES TIMEOUT 900)
+add_test(NAME paper_sizes
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/paper_sizes.sh $<TARGET_FILE:granpack>)
+set_tests_properties(paper_sizes PROPERTIES TIMEOUT 600)
+# `granpack paper` over 3 MPI ranks (only when CMake found MPI).
+if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
+  add_test(NAME paper_mpi
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/paper_mpi.sh $<TARGET_FILE:granpack>
+                   ${MPIEXEC_EXECUTABLE})
+  set_tests_properties(paper_mpi PROPERTIES TIMEOUT 120)
+endif()

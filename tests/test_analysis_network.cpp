@@ -184,6 +184,28 @@ TEST(Divalent, AngleAndForceOfAKinkedSphere) {
     EXPECT_NEAR(d.mean_force_over_N, std::sqrt(4.01) / 1.25, 1e-12);
 }
 
+TEST(Forces, SlidingFractionCountsContactsAtTheCoulombLimit) {
+    // Chain 0-1-2 with a backbone threshold of one contact: two backbone contacts.
+    // 0-1: |T| = mu N (1 - 1e-7), at the limit to within 1e-6 (sliding);
+    // 1-2: |T| = mu N (1 - 1e-5), just inside the cone (sticking).
+    Packing p = graph(3, 0.3);
+    touch(p, 0, 1, 2.0, Vec3(0, 0.3 * 2.0 * (1 - 1e-7), 0));
+    touch(p, 1, 2, 1.0, Vec3(0, 0, 0.3 * (1 - 1e-5)));
+    const Backbone b = find_backbone(p, 1e-4, 1);
+    ASSERT_EQ(b.n_backbone_contacts, 2);
+    EXPECT_DOUBLE_EQ(force_statistics(p, b).all.sliding_fraction, 0.5);
+    // Sphere 1 is 2-coordinated: both contacts are in its class too.
+    EXPECT_DOUBLE_EQ(force_statistics(p, b).two.sliding_fraction, 0.5);
+    // A smaller mu puts both beyond the limit (|T| > mu N counts as sliding).
+    p.material.mu = 0.29;
+    EXPECT_DOUBLE_EQ(force_statistics(p, b).all.sliding_fraction, 1.0);
+    // No contact slides without friction or with infinite friction.
+    p.material.mu = Material::infinite_mu();
+    EXPECT_DOUBLE_EQ(force_statistics(p, b).all.sliding_fraction, 0.0);
+    p.material.mu = 0.0;
+    EXPECT_DOUBLE_EQ(force_statistics(p, find_backbone(p, 1e-4, 1)).all.sliding_fraction, 0.0);
+}
+
 TEST(Forces, MomentsAndMobilisationByHand) {
     // Tetrahedron 0-1-2-3 (each sphere 3-coordinated) plus sphere 4 on 0 and 1 (2-coordinated).
     Packing p = graph(5, 0.3);

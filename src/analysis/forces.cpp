@@ -11,7 +11,9 @@ ContactClassForces class_forces(const Packing& p, const Backbone& b, double mean
                                 Select select) {
     ContactClassForces c;
     double s1 = 0.0, s53 = 0.0, s2 = 0.0, m1 = 0.0, m2 = 0.0;
-    int above = 0, below = 0;
+    int above = 0, below = 0, sliding = 0;
+    const double mu = p.material.mu;
+    const bool can_slide = mu > 0.0 && std::isfinite(mu);
     for (std::size_t k = 0; k < p.contacts.size(); ++k) {
         if (!b.contact_in_backbone[k] || !select(k)) continue;
         const auto& cs = p.contacts[k];
@@ -19,7 +21,9 @@ ContactClassForces class_forces(const Packing& p, const Backbone& b, double mean
         s1 += cs.N;
         s53 += std::pow(cs.N, 5.0 / 3.0);
         s2 += cs.N * cs.N;
-        const double mob = cs.T.norm() / cs.N; // mobilisation of friction
+        const double T = cs.T.norm();
+        const double mob = T / cs.N; // mobilisation of friction
+        if (can_slide && T >= (1.0 - sliding_tolerance) * mu * cs.N) ++sliding;
         if (cs.N > meanN_all) {
             ++above;
             m1 += mob;
@@ -36,6 +40,7 @@ ContactClassForces class_forces(const Packing& p, const Backbone& b, double mean
     c.X1 = above / nc;
     c.M1 = above > 0 ? m1 / above : 0.0;
     c.M2 = below > 0 ? m2 / below : 0.0;
+    c.sliding_fraction = sliding / nc;
     return c;
 }
 } // namespace

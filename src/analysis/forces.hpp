@@ -17,7 +17,13 @@ struct ContactClassForces {
     double X1 = 0.0;     ///< fraction of the class with N > <N>_all (the all-contact mean)
     double M1 = 0.0;     ///< mean |T|/N over the class with N > <N>_all (0 if none)
     double M2 = 0.0;     ///< mean |T|/N over the class with N <= <N>_all (0 if none)
+    /// Fraction of the class at the Coulomb limit, |T| >= (1 - sliding_tolerance) mu N;
+    /// 0 when mu = 0 or mu = infinity (no contact can slide).
+    double sliding_fraction = 0.0;
 };
+
+/// Relative tolerance of the sliding test |T| >= (1 - tol) mu N.
+inline constexpr double sliding_tolerance = 1e-6;
 
 struct ForceOptions {
     int bins = 50;      ///< P(f) bins on [0, f_max)

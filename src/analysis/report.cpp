@@ -41,6 +41,7 @@ json class_json(const ContactClassForces& c, bool tangential_known) {
            {"X_1", c.X1}};
     j["M_1"] = tangential_known ? json(c.M1) : json(nullptr);
     j["M_2"] = tangential_known ? json(c.M2) : json(nullptr);
+    j["sliding_fraction"] = tangential_known ? json(c.sliding_fraction) : json(nullptr);
     return j;
 }
 

@@ -6,3 +6,7 @@ set_target_properties(granpack PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINAR
 set_source_files_properties(format_commands.cpp PROPERTIES COMPILE_DEFINITIONS GRANPACK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_compile_definitions(granpack PRIVATE GRANPACK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 install(TARGETS granpack RUNTIME DESTINATION bin)
+if(MPI_CXX_FOUND)
+  target_compile_definitions(granpack PRIVATE GRANPACK_HAVE_MPI)
+  target_link_libraries(granpack PRIVATE MPI::MPI_CXX)
+endif()

@@ -10,6 +10,7 @@
 #include "io/packing_file.hpp"
 #include "md/engine.hpp"
 #include "md/equilibrium.hpp"
+#include "protocol/divalent_test.hpp"
 #include "protocol/recipe.hpp"
 #include "rigidity/rigidity.hpp"
 
@@ -145,6 +146,70 @@ bool is_lammps_dump(const std::string& file, const std::string& format) {
     if (format == "h5") return false;
     const std::string ext = std::filesystem::path(file).extension().string();
     return ext == ".dump" || ext == ".lammpstrj" || ext == ".txt";
+}
+
+struct DivalentArgs {
+    std::string file;
+    protocol::DivalentTestOptions opt;
+    bool json = false;
+};
+DivalentArgs divalent_args;
+CLI::App* divalent_cmd = nullptr;
+
+int run_divalent_test() {
+    auto& a = divalent_args;
+    Packing p;
+    try {
+        p = io::read_packing(a.file);
+    } catch (const io::FileError& e) {
+        throw UsageError(e.what());
+    }
+    protocol::DivalentTestResult r;
+    try {
+        r = protocol::divalent_test(p, a.opt);
+    } catch (const std::invalid_argument& e) {
+        throw UsageError(a.file + ": " + e.what());
+    }
+    if (a.json) {
+        nlohmann::json j = protocol::to_json(r, a.opt);
+        j["file"] = a.file;
+        fmt::print("{}\n", j.dump(2));
+        return 0;
+    }
+    fmt::print("{}: {} spheres, {} divalent mechanisms in the backbone, <N> = {:.4g} P a^2\n",
+               a.file, r.n, r.divalent, r.mean_N);
+    fmt::print("driven along the mechanism, centrifugal force {:g} |F|, {:g} tau of "
+               "constant-stress MD; held: stopped (speed <= {:g} of the initial one), "
+               "|dPhi| <= {:g}, <= {:g} % of the backbone contacts lost\n",
+               a.opt.centrifugal, a.opt.time, a.opt.rest_fraction, a.opt.phi_tolerance,
+               100.0 * a.opt.lost_fraction);
+    fmt::print("{:>6} {:>7} {:>6} {:>9}  {:>13} {:>6} {:>8} {:>9} {:>9} {:>9} {:>10} {:>5} "
+               "{:>6} {:>8}\n",
+               "sphere", "|F|/<N>", "tan a", "w0 D", "new contacts", "held", "stopped", "max disp",
+               "end disp", "end speed", "dPhi", "lost", "gained", "new slid");
+    auto row = [](const protocol::DivalentCase* c, const protocol::DivalentRun& run) {
+        fmt::print("{:>6} {:>7} {:>6} {:>9}  {:>13} {:>6} {:>8} {:>9.2e} {:>9.2e} {:>9.2e} "
+                   "{:>10.2e} {:>5} {:>6} {:>8}\n",
+                   c ? std::to_string(c->sphere) : "ctrl",
+                   c ? fmt::format("{:.3f}", c->force) : "-",
+                   c ? fmt::format("{:.3f}", c->tan_alpha) : "-",
+                   c ? fmt::format("{:.2e}", c->speed) : "0",
+                   run.new_contacts ? "allowed" : "forbidden", c ? (run.held ? "yes" : "NO") : "-",
+                   c ? (run.rolled_away ? "rolled"
+                        : run.stopped   ? "yes"
+                                        : "no")
+                     : "-",
+                   run.max_displacement, run.final_displacement, run.final_speed, run.delta_phi,
+                   run.backbone_contacts_lost, run.contacts_gained, run.newly_sliding);
+    };
+    for (const auto& c : r.cases) {
+        row(&c, c.with_new);
+        row(&c, c.without_new);
+    }
+    if (!r.cases.empty()) row(nullptr, r.control);
+    if (r.cases.empty()) fmt::print("no divalent mechanism to test\n");
+    fmt::print("network held in every run: {}\n", r.all_held() ? "yes" : "no");
+    return 0;
 }
 
 int run_analyze() {
@@ -338,6 +403,47 @@ void add_analyze(CLI::App& app) {
         ->capture_default_str();
 }
 
+void add_divalent_test(CLI::App& app) {
+    auto& a = divalent_args;
+    divalent_cmd = app.add_subcommand(
+        "divalent-test", "Stability of divalent rolling mechanisms (paper appendix D): drive the "
+                         "divalent spheres carrying the largest forces along their mechanism "
+                         "and run constant-stress MD with and without new contacts");
+    divalent_cmd->add_option("file", a.file, "equilibrated frictional packing (HDF5)")->required();
+    divalent_cmd->add_option("--count", a.opt.count, "spheres to test, largest force first")
+        ->check(CLI::Range(1, 1000000))
+        ->capture_default_str();
+    divalent_cmd
+        ->add_option("--centrifugal", a.opt.centrifugal,
+                     "sets w0: centrifugal force of the rolling / contact force")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    divalent_cmd->add_option("--time", a.opt.time, "MD time of each run, tau")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    divalent_cmd
+        ->add_option("--max-displacement", a.opt.max_displacement,
+                     "rolled away beyond this (a): the run stops, not held")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    divalent_cmd->add_option("--phi-tolerance", a.opt.phi_tolerance, "held: |dPhi| at most this")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    divalent_cmd
+        ->add_option("--lost-fraction", a.opt.lost_fraction,
+                     "held: at most this fraction of backbone contacts opened")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    divalent_cmd
+        ->add_option("--rest", a.opt.rest_fraction, "held: final speed below this x initial")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    divalent_cmd->add_option("--threads", a.opt.threads, "OpenMP threads")
+        ->check(CLI::Range(1, 256))
+        ->capture_default_str();
+    divalent_cmd->add_flag("--json", a.json, "print JSON");
+}
+
 void add_bench(CLI::App& app) {
     auto& a = bench_args;
     bench_cmd = app.add_subcommand("bench", "Timed runs: iso-compress (the LAMMPS peer input), "
@@ -360,6 +466,7 @@ int run_selected(CLI::App& app) {
     (void)app;
     if (prepare_cmd && prepare_cmd->parsed()) return run_prepare();
     if (analyze_cmd && analyze_cmd->parsed()) return run_analyze();
+    if (divalent_cmd && divalent_cmd->parsed()) return run_divalent_test();
     if (bench_cmd && bench_cmd->parsed())
         return bench_args.what == "edmd" ? run_bench_edmd() : run_bench_iso_compress();
     throw UsageError("no command given");

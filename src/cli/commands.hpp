@@ -16,6 +16,7 @@ struct UsageError : std::runtime_error {
 
 void add_prepare(CLI::App& app);
 void add_analyze(CLI::App& app);
+void add_divalent_test(CLI::App& app);
 void add_bench(CLI::App& app);
 /// Run the subcommand that was parsed; returns the exit code.
 int run_selected(CLI::App& app);

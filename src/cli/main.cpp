@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
     app.set_version_flag("--version", std::string(granpack::version));
     granpack::cli::add_prepare(app);
     granpack::cli::add_analyze(app);
+    granpack::cli::add_divalent_test(app);
     granpack::cli::add_bench(app);
     granpack::cli::add_format_commands(app);
     granpack::cli::add_paper(app);

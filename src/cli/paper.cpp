@@ -14,16 +14,24 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <thread>
+#include <tuple>
+
+#ifdef GRANPACK_HAVE_MPI
+#include <mpi.h>
+#endif
 
 namespace granpack::cli {
 
@@ -42,6 +50,7 @@ struct PaperArgs {
     bool rigidity = true;
     bool report = true;
     bool existing_only = false;
+    std::vector<int> sizes; ///< extra n of the finite-size series (DIR/n<N>/...)
 } args;
 
 CLI::App* cmd = nullptr;
@@ -55,11 +64,20 @@ std::string dir_name(const std::string& state) {
 
 struct Task {
     std::string state;
+    int n = 0;
     int sample = 0;
     int source = -1; ///< index of the task this one starts from
     std::string file, json;
     bool done = false, failed = false, claimed = false;
+    nlohmann::json report;                ///< the sample's analysis, once done
+    std::optional<double> prepare_wall_s; ///< when this sample was prepared by granpack paper
 };
+
+std::string task_label(const Task& t) {
+    std::string label = t.state + " s" + std::to_string(t.sample);
+    if (t.n != args.n) label += " n" + std::to_string(t.n);
+    return label;
+}
 
 void write_json(const std::string& path, const nlohmann::json& j) {
     const std::string tmp = path + ".tmp";
@@ -82,6 +100,7 @@ const std::vector<std::pair<std::string, std::vector<std::string>>>& table_keys(
         {"M2", {"forces", "M_2"}},
         {"N2", {"forces", "N_2"}},
         {"N3", {"forces", "N_3"}},
+        {"sliding_fraction", {"forces", "sliding_fraction"}},
         {"rigidity_k", {"rigidity", "k"}},
         {"rigidity_h", {"rigidity", "h"}},
         {"delta_phi_rigid", {"delta_phi_rigid"}},
@@ -153,6 +172,159 @@ nlohmann::json state_results(const std::vector<nlohmann::json>& reports,
     return out;
 }
 
+/// One sample, prepared (or reused, or resumed from its checkpoint) and analysed (or its
+/// analysis reused): what a thread of the threaded path and an MPI rank both run. `from` is the
+/// file of its source sample ("" for a state without a source). Returns the analysis as written
+/// to t.json and read back (so NaN reads as null, the same on every path).
+struct SampleResult {
+    nlohmann::json report;
+    std::optional<double> prepare_wall_s;
+};
+
+SampleResult prepare_and_analyse(const protocol::Recipe& rec, const std::string& state, int n,
+                                 int sample, const std::string& file, const std::string& json,
+                                 const std::string& from, const std::string& label, bool quiet) {
+    const auto ts = std::chrono::steady_clock::now();
+    protocol::RecipeParams par = rec.params();
+    par.n = n;
+    par.seed = args.seed + static_cast<std::uint64_t>(sample - 1);
+    par.threads = args.threads;
+    Packing p;
+    bool reuse = false;
+    if (fs::exists(file)) {
+        p = io::read_packing(file);
+        reuse = nlohmann::json::parse(p.parameters_json) == par.to_json();
+        if (!reuse) {
+            fmt::print(stderr, "paper: {} was made with other parameters: preparing again\n", file);
+            fs::remove(json);
+        }
+    }
+    if (!reuse) {
+        PrepareOptions po;
+        po.label = label;
+        po.quiet = quiet;
+        po.replace_stale = true;
+        po.from = from;
+        p = prepare_to_file(rec, par, file, po);
+        const double prep_wall =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
+        write_json(file + ".wall.json", {{"prepare_wall_s", prep_wall}});
+    }
+    if (!fs::exists(json)) {
+        analysis::Options ao;
+        ao.curves = true;
+        nlohmann::json r = analysis::analyze(p, ao);
+        r["file"] = file;
+        r["state"] = state;
+        r["sample"] = sample;
+        r["equilibrium"] = equilibrium_json(p);
+        if (args.rigidity) r.update(rigidity::rigidity_json(p));
+        write_json(json, r);
+    }
+    SampleResult out;
+    std::ifstream in(json);
+    out.report = nlohmann::json::parse(in);
+    std::ifstream w(file + ".wall.json");
+    if (w) out.prepare_wall_s = nlohmann::json::parse(w).value("prepare_wall_s", 0.0);
+    return out;
+}
+
+#ifdef GRANPACK_HAVE_MPI
+/// MPI for `granpack paper` under mpirun: MPI_Init on construction, MPI_Finalize on
+/// destruction (also when an exception leaves run_paper). Only the main thread calls MPI.
+struct MpiSession {
+    int rank = 0, size = 1;
+    bool threads_ok = false; ///< MPI_THREAD_FUNNELED: rank 0 may prepare in a second thread
+    MpiSession() {
+        int provided = MPI_THREAD_SINGLE;
+        MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+        threads_ok = provided >= MPI_THREAD_FUNNELED;
+        MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+        MPI_Comm_size(MPI_COMM_WORLD, &size);
+    }
+    MpiSession(const MpiSession&) = delete;
+    MpiSession& operator=(const MpiSession&) = delete;
+    ~MpiSession() { MPI_Finalize(); }
+};
+
+enum MpiTag : int { tag_task = 1, tag_stop = 2, tag_result = 3 };
+
+void send_string(const std::string& s, int dest, int tag) {
+    MPI_Send(s.data(), static_cast<int>(s.size()), MPI_CHAR, dest, tag, MPI_COMM_WORLD);
+}
+
+/// A message from `source` (or any rank), waited for by polling so that an idle rank does not
+/// spin a core the way a blocking MPI_Recv does in Open MPI.
+std::optional<std::pair<MPI_Status, std::string>> poll_message(int source, bool wait) {
+    for (;;) {
+        int flag = 0;
+        MPI_Status st;
+        MPI_Iprobe(source, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
+        if (flag) {
+            int count = 0;
+            MPI_Get_count(&st, MPI_CHAR, &count);
+            std::string buf(static_cast<std::size_t>(count), '\0');
+            MPI_Recv(buf.data(), count, MPI_CHAR, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD,
+                     MPI_STATUS_IGNORE);
+            return std::make_pair(st, std::move(buf));
+        }
+        if (!wait) return std::nullopt;
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+}
+
+/// Rank 0's promise to the worker ranks: each is told to stop once, when the study is over or
+/// when an error leaves run_paper before that.
+struct StopWorkers {
+    int size = 1;
+    bool stopped = false;
+    void operator()() {
+        if (stopped) return;
+        stopped = true;
+        for (int r = 1; r < size; ++r)
+            send_string("", r, tag_stop);
+    }
+    explicit StopWorkers(int s) : size(s) {}
+    StopWorkers(const StopWorkers&) = delete;
+    StopWorkers& operator=(const StopWorkers&) = delete;
+    ~StopWorkers() { (*this)(); }
+};
+
+/// A worker rank (> 0): receives one task at a time from rank 0 (state, n, sample index, file
+/// paths), prepares and analyses it with prepare_and_analyse, and sends the analysis back as a
+/// JSON string, until rank 0 says stop.
+void mpi_worker(int rank, const std::map<std::string, protocol::Recipe>& recipes) {
+    try {
+        for (;;) {
+            auto msg = poll_message(0, true);
+            if (msg->first.MPI_TAG == tag_stop) return;
+            const nlohmann::json job = nlohmann::json::parse(msg->second);
+            nlohmann::json reply{{"task", job.at("task")}};
+            try {
+                const auto state = job.at("state").get<std::string>();
+                const auto rec = recipes.find(state);
+                if (rec == recipes.end()) throw std::runtime_error("unknown state " + state);
+                const SampleResult r = prepare_and_analyse(
+                    rec->second, state, job.at("n").get<int>(), job.at("sample").get<int>(),
+                    job.at("file").get<std::string>(), job.at("json").get<std::string>(),
+                    job.at("from").get<std::string>(), job.at("label").get<std::string>(), true);
+                reply["ok"] = true;
+                reply["analysis"] = r.report;
+                if (r.prepare_wall_s) reply["prepare_wall_s"] = *r.prepare_wall_s;
+            } catch (const std::exception& e) {
+                reply["ok"] = false;
+                reply["error"] = e.what();
+            }
+            send_string(reply.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace), 0,
+                        tag_result);
+        }
+    } catch (const std::exception& e) {
+        fmt::print(stderr, "paper: rank {}: {}\n", rank, e.what());
+        MPI_Abort(MPI_COMM_WORLD, 1);
+    }
+}
+#endif
+
 } // namespace
 
 void add_paper(CLI::App& app) {
@@ -166,12 +338,17 @@ void add_paper(CLI::App& app) {
         ->delimiter(',')
         ->capture_default_str();
     cmd->add_option("--out", args.out, "output directory")->capture_default_str();
-    cmd->add_option("--jobs", args.jobs, "samples prepared at once (threads)")
+    cmd->add_option("--jobs", args.jobs,
+                    "samples prepared at once (threads; under mpirun each rank runs one)")
         ->capture_default_str()
         ->check(CLI::Range(1, 256));
     cmd->add_option("--threads", args.threads, "OpenMP threads per sample")->capture_default_str();
     cmd->add_option("--seed", args.seed, "seed of sample 1 (sample k uses seed + k - 1)")
         ->capture_default_str();
+    cmd->add_option("--sizes", args.sizes,
+                    "finite-size series: the same states and samples also at these n "
+                    "(DIR/n<N>/<state>/s<k>.h5; results.json `sizes`, figure phi_vs_n.png)")
+        ->delimiter(',');
     cmd->add_flag("!--no-rigidity", args.rigidity, "skip the rigidity analysis");
     cmd->add_flag("!--no-report", args.report, "write results.json only");
     cmd->add_flag("--existing-only", args.existing_only,
@@ -180,11 +357,29 @@ void add_paper(CLI::App& app) {
 
 std::optional<int> run_paper() {
     if (!cmd || !cmd->parsed()) return std::nullopt;
+#ifdef GRANPACK_HAVE_MPI
+    // Only `granpack paper` initialises MPI; without mpirun this is a singleton of size 1 and
+    // the run is the threaded one below.
+    MpiSession mpi;
+    const int mpi_rank = mpi.rank, mpi_size = mpi.size;
+#else
+    [[maybe_unused]] const int mpi_rank = 0, mpi_size = 1;
+#endif
     const auto t0 = std::chrono::steady_clock::now();
     try {
         fcc_cells_for(args.n);
     } catch (const std::invalid_argument& e) {
         throw UsageError(std::string("--n: ") + e.what());
+    }
+    // The sample sizes: the main n first (DIR/<state>/...), then the finite-size series.
+    std::vector<int> sizes{args.n};
+    for (int n : args.sizes) {
+        try {
+            fcc_cells_for(n);
+        } catch (const std::invalid_argument& e) {
+            throw UsageError(std::string("--sizes: ") + e.what());
+        }
+        if (std::find(sizes.begin(), sizes.end(), n) == sizes.end()) sizes.push_back(n);
     }
     // Recipes, with the source states they need, sources first.
     std::map<std::string, protocol::Recipe> recipes;
@@ -204,148 +399,250 @@ std::optional<int> run_paper() {
     };
     for (const auto& s : args.states)
         add(s);
+#ifdef GRANPACK_HAVE_MPI
+    if (mpi_rank > 0) {
+        mpi_worker(mpi_rank, recipes);
+        return 0;
+    }
+    StopWorkers stop_workers(mpi_size);
+#endif
 
     fs::create_directories(args.out);
     std::vector<Task> tasks;
-    std::map<std::pair<std::string, int>, int> index;
-    for (const auto& s : order) {
-        fs::create_directories(fs::path(args.out) / dir_name(s));
-        for (int k = 1; k <= args.samples; ++k) {
-            Task t;
-            t.state = s;
-            t.sample = k;
-            const auto base = fs::path(args.out) / dir_name(s) / ("s" + std::to_string(k));
-            t.file = base.string() + ".h5";
-            t.json = base.string() + ".json";
-            if (args.existing_only && !fs::exists(t.file)) continue;
-            if (!recipes[s].source.empty()) {
-                const auto src = index.find({recipes[s].source, k});
-                if (src != index.end())
-                    t.source = src->second;
-                else if (!fs::exists(t.file))
-                    continue; // its source sample is missing
+    std::map<std::tuple<int, std::string, int>, int> index;
+    for (const int n : sizes) {
+        const fs::path root =
+            n == args.n ? fs::path(args.out) : fs::path(args.out) / ("n" + std::to_string(n));
+        for (const auto& s : order) {
+            fs::create_directories(root / dir_name(s));
+            for (int k = 1; k <= args.samples; ++k) {
+                Task t;
+                t.state = s;
+                t.n = n;
+                t.sample = k;
+                const auto base = root / dir_name(s) / ("s" + std::to_string(k));
+                t.file = base.string() + ".h5";
+                t.json = base.string() + ".json";
+                if (args.existing_only && !fs::exists(t.file)) continue;
+                if (!recipes[s].source.empty()) {
+                    const auto src = index.find({n, recipes[s].source, k});
+                    if (src != index.end())
+                        t.source = src->second;
+                    else if (!fs::exists(t.file))
+                        continue; // its source sample is missing
+                }
+                index[{n, s, k}] = static_cast<int>(tasks.size());
+                tasks.push_back(t);
             }
-            index[{s, k}] = static_cast<int>(tasks.size());
-            tasks.push_back(t);
         }
     }
-    fmt::print(stderr,
-               "paper: {} states ({} requested), {} samples each, n = {}, {} job(s) -> {}\n",
-               order.size(), requested.size(), args.samples, args.n, args.jobs, args.out);
+    std::string sizes_note;
+    for (std::size_t i = 1; i < sizes.size(); ++i)
+        sizes_note += (i == 1 ? ", also n = " : ", ") + std::to_string(sizes[i]);
+    if (mpi_size > 1)
+        fmt::print(stderr,
+                   "paper: {} states ({} requested), {} samples each, n = {}{}, {} MPI ranks "
+                   "-> {}\n",
+                   order.size(), requested.size(), args.samples, args.n, sizes_note, mpi_size,
+                   args.out);
+    else
+        fmt::print(stderr,
+                   "paper: {} states ({} requested), {} samples each, n = {}{}, {} job(s) -> "
+                   "{}\n",
+                   order.size(), requested.size(), args.samples, args.n, sizes_note, args.jobs,
+                   args.out);
 
-    std::mutex m;
-    std::condition_variable cv;
     std::atomic<int> finished{0};
     std::string first_error;
     auto ready = [&](const Task& t) { return t.source < 0 || tasks[t.source].done; };
-    auto run_task = [&](Task& t) {
-        const std::string label = t.state + " s" + std::to_string(t.sample);
-        const auto ts = std::chrono::steady_clock::now();
-        const protocol::Recipe& rec = recipes[t.state];
-        protocol::RecipeParams par = rec.params();
-        par.n = args.n;
-        par.seed = args.seed + static_cast<std::uint64_t>(t.sample - 1);
-        par.threads = args.threads;
-        double prep_wall = 0.0;
-        Packing p;
-        bool reuse = false;
-        if (fs::exists(t.file)) {
-            p = io::read_packing(t.file);
-            reuse = nlohmann::json::parse(p.parameters_json) == par.to_json();
-            if (!reuse) {
-                fmt::print(stderr, "paper: {} was made with other parameters: preparing again\n",
-                           t.file);
-                fs::remove(t.json);
-            }
-        }
-        if (!reuse) {
-            PrepareOptions po;
-            po.label = label;
-            po.quiet = args.jobs > 1;
-            po.replace_stale = true;
-            if (t.source >= 0) po.from = tasks[t.source].file;
-            p = prepare_to_file(rec, par, t.file, po);
-            prep_wall =
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
-            write_json(t.file + ".wall.json", {{"prepare_wall_s", prep_wall}});
-        }
-        if (!fs::exists(t.json)) {
-            analysis::Options ao;
-            ao.curves = true;
-            nlohmann::json r = analysis::analyze(p, ao);
-            r["file"] = t.file;
-            r["state"] = t.state;
-            r["sample"] = t.sample;
-            r["equilibrium"] = equilibrium_json(p);
-            if (args.rigidity) r.update(rigidity::rigidity_json(p));
-            write_json(t.json, r);
-        }
-        fmt::print(
-            stderr, "paper: {} done ({}/{}), elapsed {}\n", label, ++finished, tasks.size(),
-            format_duration(
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()));
+    auto elapsed = [&] {
+        return format_duration(
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     };
-    auto worker = [&] {
-        for (;;) {
-            Task* t = nullptr;
-            {
-                std::unique_lock<std::mutex> lk(m);
-                for (;;) {
-                    bool any_left = false;
-                    for (auto& x : tasks)
-                        if (!x.done && !x.failed && !x.claimed) {
-                            any_left = true;
-                            if (x.source >= 0 && tasks[x.source].failed) x.failed = true;
-                        }
-                    if (!any_left || !first_error.empty()) return;
-                    for (auto& x : tasks)
-                        if (!x.done && !x.failed && !x.claimed && ready(x)) {
-                            t = &x;
+    auto run_sample = [&](const Task& t, bool quiet) {
+        return prepare_and_analyse(recipes.at(t.state), t.state, t.n, t.sample, t.file, t.json,
+                                   t.source >= 0 ? tasks[t.source].file : std::string(),
+                                   task_label(t), quiet);
+    };
+    // The next task whose source sample is done (nullptr: none now); a task whose source
+    // failed fails too. `any_left` says whether some task is neither done, failed nor claimed.
+    auto next_ready = [&](bool& any_left) -> Task* {
+        any_left = false;
+        for (auto& x : tasks)
+            if (!x.done && !x.failed && !x.claimed) {
+                any_left = true;
+                if (x.source >= 0 && tasks[x.source].failed) x.failed = true;
+            }
+        for (auto& x : tasks)
+            if (!x.done && !x.failed && !x.claimed && ready(x)) return &x;
+        return nullptr;
+    };
+    auto task_failed = [&](Task& t, const std::string& what) {
+        t.failed = true;
+        if (first_error.empty()) first_error = task_label(t) + ": " + what;
+    };
+
+    if (mpi_size <= 1) {
+        std::mutex m;
+        std::condition_variable cv;
+        auto worker = [&] {
+            for (;;) {
+                Task* t = nullptr;
+                {
+                    std::unique_lock<std::mutex> lk(m);
+                    for (;;) {
+                        bool any_left = false;
+                        t = next_ready(any_left);
+                        if (!any_left || !first_error.empty()) return;
+                        if (t) {
+                            t->claimed = true;
                             break;
                         }
-                    if (t) {
-                        t->claimed = true;
-                        break;
+                        cv.wait(lk);
                     }
-                    cv.wait(lk);
                 }
+                try {
+                    SampleResult r = run_sample(*t, args.jobs > 1);
+                    fmt::print(stderr, "paper: {} done ({}/{}), elapsed {}\n", task_label(*t),
+                               ++finished, tasks.size(), elapsed());
+                    std::lock_guard<std::mutex> lk(m);
+                    t->report = std::move(r.report);
+                    t->prepare_wall_s = r.prepare_wall_s;
+                    t->done = true;
+                } catch (const std::exception& e) {
+                    std::lock_guard<std::mutex> lk(m);
+                    task_failed(*t, e.what());
+                }
+                cv.notify_all();
             }
-            try {
-                run_task(*t);
-                std::lock_guard<std::mutex> lk(m);
-                t->done = true;
-            } catch (const std::exception& e) {
-                std::lock_guard<std::mutex> lk(m);
-                t->failed = true;
-                if (first_error.empty())
-                    first_error = t->state + " s" + std::to_string(t->sample) + ": " + e.what();
+        };
+        std::vector<std::thread> pool;
+        for (int j = 0; j < args.jobs; ++j)
+            pool.emplace_back(worker);
+        for (auto& th : pool)
+            th.join();
+    }
+#ifdef GRANPACK_HAVE_MPI
+    else {
+        // Rank 0 schedules: it hands a task to an idle rank only once the task's source sample
+        // is done, and gathers the analyses the ranks send back. It also prepares one sample at
+        // a time itself, in a second thread (MPI is only called from this one), so that
+        // `mpirun -np P` keeps P samples going.
+        std::vector<int> busy(static_cast<std::size_t>(mpi_size), -1); // task per rank
+        std::future<SampleResult> local;
+        auto done = [&](int i, int rank, SampleResult r) {
+            Task& t = tasks[static_cast<std::size_t>(i)];
+            t.report = std::move(r.report);
+            t.prepare_wall_s = r.prepare_wall_s;
+            t.done = true;
+            fmt::print(stderr, "paper: {} done on rank {} ({}/{}), elapsed {}\n", task_label(t),
+                       rank, ++finished, tasks.size(), elapsed());
+        };
+        try {
+            for (;;) {
+                bool progressed = false;
+                // Hand out what is ready to the idle ranks.
+                for (int r = mpi.threads_ok ? 0 : 1; r < mpi_size && first_error.empty(); ++r) {
+                    if (busy[static_cast<std::size_t>(r)] >= 0) continue;
+                    bool any_left = false;
+                    Task* t = next_ready(any_left);
+                    if (!t) break;
+                    t->claimed = true;
+                    const int i = static_cast<int>(t - tasks.data());
+                    busy[static_cast<std::size_t>(r)] = i;
+                    fmt::print(stderr, "paper: rank {} runs {}\n", r, task_label(*t));
+                    if (r == 0) {
+                        local = std::async(std::launch::async,
+                                           [&run_sample, t] { return run_sample(*t, true); });
+                    } else {
+                        const nlohmann::json job{
+                            {"task", i},
+                            {"state", t->state},
+                            {"n", t->n},
+                            {"sample", t->sample},
+                            {"file", t->file},
+                            {"json", t->json},
+                            {"from", t->source >= 0 ? tasks[t->source].file : std::string()},
+                            {"label", task_label(*t)}};
+                        send_string(job.dump(), r, tag_task);
+                    }
+                    progressed = true;
+                }
+                // Rank 0's own sample.
+                if (busy[0] >= 0 &&
+                    local.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
+                    const int i = busy[0];
+                    busy[0] = -1;
+                    try {
+                        done(i, 0, local.get());
+                    } catch (const std::exception& e) {
+                        task_failed(tasks[static_cast<std::size_t>(i)], e.what());
+                    }
+                    progressed = true;
+                }
+                // The other ranks' samples.
+                while (auto msg = poll_message(MPI_ANY_SOURCE, false)) {
+                    const int r = msg->first.MPI_SOURCE;
+                    const nlohmann::json reply = nlohmann::json::parse(msg->second);
+                    const int i = reply.at("task");
+                    busy[static_cast<std::size_t>(r)] = -1;
+                    if (reply.at("ok").get<bool>()) {
+                        SampleResult sr;
+                        sr.report = reply.at("analysis");
+                        if (reply.contains("prepare_wall_s"))
+                            sr.prepare_wall_s = reply["prepare_wall_s"].get<double>();
+                        done(i, r, std::move(sr));
+                    } else {
+                        task_failed(tasks[static_cast<std::size_t>(i)],
+                                    "rank " + std::to_string(r) + ": " +
+                                        reply.value("error", std::string("failed")));
+                    }
+                    progressed = true;
+                }
+                if (std::all_of(busy.begin(), busy.end(), [](int b) { return b < 0; })) {
+                    bool any_left = false;
+                    const Task* t = next_ready(any_left);
+                    if (!any_left || !first_error.empty()) break;
+                    if (!t && first_error.empty()) first_error = "no task can start";
+                }
+                if (!progressed) std::this_thread::sleep_for(std::chrono::milliseconds(20));
             }
-            cv.notify_all();
+            stop_workers();
+        } catch (...) {
+            // Ranks still busy would send a reply nobody receives: end them all. Idle ones
+            // are told to stop as run_paper unwinds.
+            if (std::any_of(busy.begin() + 1, busy.end(), [](int b) { return b >= 0; }))
+                MPI_Abort(MPI_COMM_WORLD, 1);
+            if (busy[0] >= 0) local.wait();
+            throw;
         }
-    };
-    std::vector<std::thread> pool;
-    for (int j = 0; j < args.jobs; ++j)
-        pool.emplace_back(worker);
-    for (auto& th : pool)
-        th.join();
+    }
+#endif
     if (!first_error.empty()) throw std::runtime_error("paper: " + first_error);
 
-    // results.json: per state, each quantity's mean, sample std and sample count.
+    // results.json: per state, each quantity's mean, sample std and sample count; the same per
+    // size of the finite-size series under `sizes`.
+    auto states_at = [&](int n) {
+        nlohmann::json states = nlohmann::json::object();
+        for (const auto& s : order) {
+            std::vector<nlohmann::json> reports;
+            std::vector<double> walls;
+            for (const auto& t : tasks)
+                if (t.state == s && t.n == n) {
+                    reports.push_back(t.report);
+                    if (t.prepare_wall_s) walls.push_back(*t.prepare_wall_s);
+                }
+            states[s] = state_results(reports, walls);
+        }
+        return states;
+    };
     nlohmann::json results;
     results["n"] = args.n;
     results["samples_per_state"] = args.samples;
-    for (const auto& s : order) {
-        std::vector<nlohmann::json> reports;
-        std::vector<double> walls;
-        for (const auto& t : tasks)
-            if (t.state == s) {
-                std::ifstream in(t.json);
-                reports.push_back(nlohmann::json::parse(in));
-                std::ifstream w(t.file + ".wall.json");
-                if (w) walls.push_back(nlohmann::json::parse(w).value("prepare_wall_s", 0.0));
-            }
-        results["states"][s] = state_results(reports, walls);
-    }
+    results["states"] = states_at(args.n);
+    for (std::size_t i = 1; i < sizes.size(); ++i)
+        results["sizes"][std::to_string(sizes[i])] = {{"n", sizes[i]},
+                                                      {"states", states_at(sizes[i])}};
     const std::string results_path = (fs::path(args.out) / "results.json").string();
     write_json(results_path, results);
     fmt::print("paper: wrote {}\n", results_path);

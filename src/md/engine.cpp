@@ -99,6 +99,7 @@ void Engine::find_touching(int i0, int i1, Touching& buf) {
     // Pairs of two frozen spheres move nothing: they are not evaluated, and their histories
     // are kept as they were (their geometry cannot change).
     const char* fz = frozen.empty() ? nullptr : frozen.data();
+    const bool allow_new = !no_new_contacts;
     int m = 0;
     for (int i = i0; i < i1; ++i) {
         const Vec3 ri = r[i];
@@ -114,7 +115,7 @@ void Engine::find_touching(int i0, int i1, Touching& buf) {
                     d[a] += L[a];
             }
             const double c = Ri + R[j];
-            const bool touching = d.squaredNorm() < c * c;
+            const bool touching = (d.squaredNorm() < c * c) & (allow_new | (active[k] != 0));
             // Branch-free compaction: always write, advance only when touching.
             bk[m] = k;
             bi[m] = i;

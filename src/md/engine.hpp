@@ -66,6 +66,10 @@ class Engine {
     std::vector<char> frozen;
     /// Constant extra force on each sphere, P a^2 (treatment II pushes rattlers).
     std::vector<Vec3> external_force;
+    /// Only pairs that carry a contact history (touching at the last step, or listed in
+    /// Packing::contacts when the Engine was made) interact: a contact that opens is gone for
+    /// good and no new one forms (the divalent stability test of the paper's appendix D).
+    bool no_new_contacts = false;
 
   private:
     void compute_forces();
