@@ -8,6 +8,8 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <thread>
+#include <vector>
 
 namespace granpack::rigidity {
 
@@ -280,6 +282,33 @@ TEST(RigidityJson, KeysAndValues) {
     EXPECT_EQ(r["Nc"].get<int>(), 6 * n);
     EXPECT_NEAR(r["h_over_Nf_backbone"].get<double>(), 3.0 * n / (3.0 * n + 3.0), 1e-14);
     EXPECT_NEAR(r["z0"].get<double>(), 4.0, 1e-14);
+}
+
+TEST(RigidityFramework, ConcurrentAnalysesGiveTheSerialCounts) {
+    // `granpack paper --jobs 2` analyses two samples in two threads at once. SPQR and CHOLMOD
+    // call BLAS for their dense fronts, and a single-threaded OpenBLAS is not safe to enter
+    // from two threads: unguarded, the ranks came out 3 too high (the translations lost) and
+    // Cholesky factorisations failed. A network large enough for dense fronts (864 spheres).
+    const Packing p = fcc_network(6, 1e-2, 3e-3, 0.39, 0.3, 181000.0, 7);
+    const Report serial = analyse(p);
+    ASSERT_GT(serial.backbone.Nc, 1000);
+    constexpr int kThreads = 4, kRounds = 2; // unguarded, one round in three still passed
+    std::vector<Report> got;
+    for (int round = 0; round < kRounds; ++round) {
+        std::vector<Report> batch(kThreads);
+        std::vector<std::thread> pool;
+        for (int t = 0; t < kThreads; ++t)
+            pool.emplace_back([&, t] { batch[t] = analyse(p); });
+        for (auto& th : pool)
+            th.join();
+        got.insert(got.end(), batch.begin(), batch.end());
+    }
+    for (const auto& r : got) {
+        EXPECT_EQ(r.backbone.k, serial.backbone.k);
+        EXPECT_EQ(r.backbone.h, serial.backbone.h);
+        EXPECT_EQ(r.K1.positive_definite, serial.K1.positive_definite);
+        EXPECT_EQ(r.K1.min_pivot, serial.K1.min_pivot);
+    }
 }
 
 } // namespace granpack::rigidity

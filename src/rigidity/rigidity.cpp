@@ -20,9 +20,8 @@ FrameworkCounts count_framework(const Packing& p, const Framework& f, const Opti
     c.Nf = f.columns;
     c.rows = f.rows;
     const SparseMatrix G = rigidity_matrix(p, f);
-    const auto t0 = std::chrono::steady_clock::now();
     const RankResult rr = sparse_rank(G, o.rank_tolerance);
-    c.rank_seconds = seconds_since(t0);
+    c.rank_seconds = rr.seconds;
     c.rank = rr.rank;
     c.rank_tolerance = rr.tolerance;
     c.k = f.columns - rr.rank;

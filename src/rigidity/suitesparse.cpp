@@ -9,11 +9,22 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <stdexcept>
 
 namespace granpack::rigidity {
 
 namespace {
+
+/// SPQR and CHOLMOD hand their dense fronts to BLAS/LAPACK. A single-threaded OpenBLAS (Debian's
+/// libopenblas0-serial, which setup.sh installs) keeps shared work buffers and is not safe to
+/// call from two threads at once: `granpack paper --jobs 2` analysing two samples together got
+/// ranks off by the 3 trivial translations and failed Cholesky factorisations. One factorisation
+/// at a time, whatever BLAS is behind them.
+std::mutex& factorisation_mutex() {
+    static std::mutex m;
+    return m;
+}
 
 /// One CHOLMOD workspace (long-index interface, which SPQR requires), freed on scope exit.
 struct Common {
@@ -56,6 +67,8 @@ RankResult sparse_rank(const SparseMatrix& A, double tolerance) {
                     std::numeric_limits<double>::epsilon() * max_norm;
     }
     out.tolerance = tolerance;
+    const std::lock_guard<std::mutex> lock(factorisation_mutex());
+    const auto t0 = std::chrono::steady_clock::now();
     Common c;
     cholmod_sparse* M = to_cholmod(A, 0, &c.cc);
     cholmod_sparse* R = nullptr;
@@ -67,6 +80,7 @@ RankResult sparse_rank(const SparseMatrix& A, double tolerance) {
         throw std::runtime_error("rigidity: SuiteSparseQR failed");
     }
     out.rank = rank;
+    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     cholmod_l_free_sparse(&R, &c.cc);
     if (E) cholmod_l_free(A.cols(), sizeof(SuiteSparse_long), E, &c.cc);
     cholmod_l_free_sparse(&M, &c.cc);
@@ -82,8 +96,9 @@ CholeskyResult sparse_cholesky(const SparseMatrix& K) {
         out.factorised = true;
         return out;
     }
-    const auto t0 = std::chrono::steady_clock::now();
     SparseMatrix lower = K.triangularView<Eigen::Lower>();
+    const std::lock_guard<std::mutex> lock(factorisation_mutex());
+    const auto t0 = std::chrono::steady_clock::now();
     Common c;
     c.cc.quick_return_if_not_posdef = 1; // a failed pivot is the answer; no need to go on
     c.cc.print = 0;                      // a failed factorisation is a result, not a warning

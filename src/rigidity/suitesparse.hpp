@@ -10,6 +10,7 @@ namespace granpack::rigidity {
 struct RankResult {
     long rank = 0;
     double tolerance = 0.0; ///< the absolute column-norm tolerance used
+    double seconds = 0.0;   ///< the factorisation itself (not waiting for another one)
 };
 /// tolerance < 0 means SPQR's default: 20 (m + n) eps max_j |A_j|_2. The tolerance actually
 /// used is returned.
