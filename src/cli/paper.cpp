@@ -183,7 +183,7 @@ struct SampleResult {
 
 SampleResult prepare_and_analyse(const protocol::Recipe& rec, const std::string& state, int n,
                                  int sample, const std::string& file, const std::string& json,
-                                 const std::string& from, const std::string& label, bool quiet) {
+                                 const std::string& from, const std::string& label, bool shared) {
     const auto ts = std::chrono::steady_clock::now();
     protocol::RecipeParams par = rec.params();
     par.n = n;
@@ -202,7 +202,7 @@ SampleResult prepare_and_analyse(const protocol::Recipe& rec, const std::string&
     if (!reuse) {
         PrepareOptions po;
         po.label = label;
-        po.quiet = quiet;
+        po.shared_screen = shared;
         po.replace_stale = true;
         po.from = from;
         p = prepare_to_file(rec, par, file, po);
@@ -459,10 +459,12 @@ std::optional<int> run_paper() {
         return format_duration(
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     };
-    auto run_sample = [&](const Task& t, bool quiet) {
+    // Progress of every running sample, labelled "STATE sK [nN]" with its stage and ETA:
+    // redrawn in place for one job, whole lines every 30 s when samples share the screen.
+    auto run_sample = [&](const Task& t, bool shared) {
         return prepare_and_analyse(recipes.at(t.state), t.state, t.n, t.sample, t.file, t.json,
                                    t.source >= 0 ? tasks[t.source].file : std::string(),
-                                   task_label(t), quiet);
+                                   task_label(t), shared);
     };
     // The next task whose source sample is done (nullptr: none now); a task whose source
     // failed fails too. `any_left` says whether some task is neither done, failed nor claimed.

@@ -93,7 +93,7 @@ Packing prepare_to_file(const protocol::Recipe& recipe, const protocol::RecipePa
     }
     if (!resumed) p.parameters_json = params.to_json().dump();
 
-    ProgressLine bar;
+    ProgressLine bar(options.shared_screen ? 30.0 : 10.0, options.shared_screen);
     protocol::Hooks hooks;
     if (!options.quiet)
         hooks.progress = [&](const protocol::Progress& pr) {

@@ -14,6 +14,7 @@ struct PrepareOptions {
     bool fresh = false;         ///< ignore an existing checkpoint
     bool replace_stale = false; ///< a checkpoint made with other parameters is started over
     bool quiet = false;         ///< no progress line
+    bool shared_screen = false; ///< several samples at once: whole lines every 30 s, no \r
     std::string label;          ///< shown before the progress line (e.g. "A s1")
 };
 

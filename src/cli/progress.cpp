@@ -16,8 +16,8 @@ std::string format_duration(double s) {
     return fmt::format("{}s", t);
 }
 
-ProgressLine::ProgressLine(double interval_s)
-    : tty_(isatty(fileno(stderr))), interval_s_(interval_s) {}
+ProgressLine::ProgressLine(double interval_s, bool lines)
+    : tty_(!lines && isatty(fileno(stderr))), interval_s_(interval_s) {}
 
 void ProgressLine::operator()(const protocol::Progress& p) {
     const double min_gap = tty_ ? 0.2 : interval_s_;

@@ -11,7 +11,9 @@ namespace granpack::cli {
 /// `interval_s` seconds otherwise (logs stay readable).
 class ProgressLine {
   public:
-    explicit ProgressLine(double interval_s = 10.0);
+    /// On a terminal the line is redrawn in place (at most 5 times a second); otherwise, or
+    /// with `lines` (several progress sources on one screen), a whole line every interval_s.
+    explicit ProgressLine(double interval_s = 10.0, bool lines = false);
     void operator()(const protocol::Progress& p);
     void finish();
 
