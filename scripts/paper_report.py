@@ -332,6 +332,19 @@ for s in states:
 
 # Figures.
 figs = []
+
+
+def save_figure(fig, ax, xlabel, ylabel, name, title, figs):
+    """Label, save as DIR/name, list it under `title` in the report, close."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, name), dpi=120)
+    figs.append((title, name))
+    plt.close(fig)
+
+
 fig, ax = plt.subplots(figsize=(6, 4))
 for s in states:
     ss = samples(s)
@@ -343,12 +356,7 @@ for s in states:
 fx = [i * 0.05 for i in range(101)]
 ax.plot(fx, [(3.43 * x * x + 1.45 - 1.18 / (1 + 4.71 * x)) * math.exp(-2.25 * x) for x in fx], "k--",
         label="fit of the paper")
-ax.set_xlabel("f = N/<N>")
-ax.set_ylabel("P(f)")
-ax.legend()
-fig.tight_layout()
-fig.savefig(os.path.join(out, "P_f.png"), dpi=120)
-figs.append(("P(f)", "P_f.png"))
+save_figure(fig, ax, "f = N/<N>", "P(f)", "P_f.png", "P(f)", figs)
 
 fig, ax = plt.subplots(figsize=(6, 4))
 for s in states:
@@ -357,14 +365,9 @@ for s in states:
         continue
     g = ss[0]["pair_correlation"]["I"]
     ax.plot(g["r"], g["g"], label=s)
-ax.set_xlabel("r / a")
-ax.set_ylabel("g(r)")
 ax.set_xlim(0.8, 3)
 ax.set_ylim(0, 8)
-ax.legend()
-fig.tight_layout()
-fig.savefig(os.path.join(out, "g_r.png"), dpi=120)
-figs.append(("g(r), treatment I (sample 1)", "g_r.png"))
+save_figure(fig, ax, "r / a", "g(r)", "g_r.png", "g(r), treatment I (sample 1)", figs)
 
 fig, ax = plt.subplots(figsize=(6, 4))
 for s in states:
@@ -374,12 +377,8 @@ for s in states:
     zh = ss[0]["z_h"]["III"] if "III" in ss[0]["z_h"] else ss[0]["z_h"]["I"]
     z0 = zh["z"][0]
     ax.loglog(zh["h"], [max(z - z0, 1e-6) for z in zh["z"]], label=s)
-ax.set_xlabel("h / a")
-ax.set_ylabel("z(h) - z(0)")
-ax.legend()
-fig.tight_layout()
-fig.savefig(os.path.join(out, "z_h.png"), dpi=120)
-figs.append(("z(h) − z(0+), treatment III (sample 1)", "z_h.png"))
+save_figure(fig, ax, "h / a", "z(h) - z(0)", "z_h.png", "z(h) − z(0+), treatment III (sample 1)",
+            figs)
 
 
 def finite_size(results, out, lines, figs):
@@ -427,13 +426,10 @@ def finite_size(results, out, lines, figs):
               "|---|" + "---|" * (len(ns) + 1)] + rows
     if drawn:
         ax.set_xlim(left=0.0)
-        ax.set_xlabel("n^(-1/2)")
-        ax.set_ylabel("Phi")
-        ax.legend()
-        fig.tight_layout()
-        fig.savefig(os.path.join(out, "phi_vs_n.png"), dpi=120)
-        figs.append(("Phi against n^(-1/2), fits extrapolated to n → ∞", "phi_vs_n.png"))
-    plt.close(fig)
+        save_figure(fig, ax, "n^(-1/2)", "Phi", "phi_vs_n.png",
+                    "Phi against n^(-1/2), fits extrapolated to n → ∞", figs)
+    else:
+        plt.close(fig)
 
 
 finite_size(results, out, lines, figs)

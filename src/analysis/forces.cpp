@@ -12,8 +12,6 @@ ContactClassForces class_forces(const Packing& p, const Backbone& b, double mean
     ContactClassForces c;
     double s1 = 0.0, s53 = 0.0, s2 = 0.0, m1 = 0.0, m2 = 0.0;
     int above = 0, below = 0, sliding = 0;
-    const double mu = p.material.mu;
-    const bool can_slide = mu > 0.0 && std::isfinite(mu);
     for (std::size_t k = 0; k < p.contacts.size(); ++k) {
         if (!b.contact_in_backbone[k] || !select(k)) continue;
         const auto& cs = p.contacts[k];
@@ -23,7 +21,7 @@ ContactClassForces class_forces(const Packing& p, const Backbone& b, double mean
         s2 += cs.N * cs.N;
         const double T = cs.T.norm();
         const double mob = T / cs.N; // mobilisation of friction
-        if (can_slide && T >= (1.0 - sliding_tolerance) * mu * cs.N) ++sliding;
+        sliding += at_coulomb_limit(cs, p.material.mu);
         if (cs.N > meanN_all) {
             ++above;
             m1 += mob;

@@ -3,6 +3,7 @@
 // Packing and returns numbers; it may call geometry/, contact/ and (treatment II) md/.
 #include "analysis/backbone.hpp"
 
+#include <cmath>
 #include <vector>
 
 namespace granpack::analysis {
@@ -24,6 +25,13 @@ struct ContactClassForces {
 
 /// Relative tolerance of the sliding test |T| >= (1 - tol) mu N.
 inline constexpr double sliding_tolerance = 1e-6;
+
+/// A contact at the Coulomb limit (sliding): |T| >= (1 - sliding_tolerance) mu N. Never for
+/// mu = 0 (no tangential force) or mu = infinity (no sliding).
+inline bool at_coulomb_limit(const ContactState& c, double mu) {
+    return mu > 0.0 && std::isfinite(mu) && c.N > 0.0 &&
+           c.T.norm() >= (1.0 - sliding_tolerance) * mu * c.N;
+}
 
 struct ForceOptions {
     int bins = 50;      ///< P(f) bins on [0, f_max)

@@ -3,6 +3,7 @@
 #include "protocol/divalent_test.hpp"
 
 #include "analysis/backbone.hpp"
+#include "analysis/forces.hpp"
 #include "md/engine.hpp"
 #include "md/equilibrium.hpp"
 #include "rigidity/framework.hpp"
@@ -27,26 +28,23 @@ PairSet touching_pairs(const Packing& p) {
     return s;
 }
 
-bool sliding(const Packing& p, const ContactState& c) {
-    const double mu = p.material.mu;
-    return std::isfinite(mu) && mu > 0.0 && c.N > 0.0 && c.T.norm() >= (1.0 - 1e-6) * mu * c.N;
-}
-
 PairSet sliding_pairs(const Packing& p) {
     PairSet s;
     for (const auto& c : p.contacts)
-        if (sliding(p, c)) s.emplace(c.i, c.j);
+        if (analysis::at_coulomb_limit(c, p.material.mu)) s.emplace(c.i, c.j);
     return s;
 }
 
-Vec3 nearest(const Cell& cell, Vec3 d) {
-    for (int a = 0; a < 3; ++a)
-        d[a] -= cell.L[a] * std::round(d[a] / cell.L[a]);
-    return d;
-}
+/// What every run is compared with: the contacts of the packing before any drive.
+struct StartContacts {
+    PairSet backbone; ///< force-carrying backbone contacts
+    PairSet touching; ///< every contact
+    PairSet sliding;  ///< at the Coulomb limit
+};
 
-DivalentRun drive(const Packing& start, const rigidity::DivalentMechanism& m, double w0,
-                  const PairSet& backbone, bool new_contacts, const DivalentTestOptions& o) {
+DivalentRun drive(const Packing& start, const StartContacts& s0,
+                  const rigidity::DivalentMechanism& m, double w0, bool new_contacts,
+                  const DivalentTestOptions& o) {
     DivalentRun run;
     run.new_contacts = new_contacts;
     run.driven = w0 > 0.0;
@@ -54,8 +52,7 @@ DivalentRun drive(const Packing& start, const rigidity::DivalentMechanism& m, do
     const int i = m.sphere;
     p.v[i] += w0 * m.velocity;
     p.omega[i] += w0 * m.rotation;
-    const PairSet sliding0 = sliding_pairs(p);
-    run.sliding_start = static_cast<int>(sliding0.size());
+    run.sliding_start = static_cast<int>(s0.sliding.size());
     const double phi0 = p.phi();
     const Vec3 r0 = p.r[i];
     const auto& ca = p.contacts[m.contact_a];
@@ -75,7 +72,7 @@ DivalentRun drive(const Packing& start, const rigidity::DivalentMechanism& m, do
         const long chunk = std::min<long>(every, total - run.steps);
         engine.run(chunk);
         run.steps += chunk;
-        const double d = nearest(p.cell, p.r[i] - r0).norm();
+        const double d = p.cell.branch(r0, p.r[i]).norm();
         run.max_displacement = std::max(run.max_displacement, d);
         run.final_displacement = d;
         const double t = static_cast<double>(run.steps) * engine.dt();
@@ -96,19 +93,19 @@ DivalentRun drive(const Packing& start, const rigidity::DivalentMechanism& m, do
     engine.sync_contacts();
     const PairSet end = touching_pairs(p);
     run.contacts_kept = end.count(own[0]) && end.count(own[1]);
-    for (const auto& b : backbone)
+    for (const auto& b : s0.backbone)
         run.backbone_contacts_lost += !end.count(b);
-    const PairSet all0 = touching_pairs(start);
     for (const auto& e : end)
-        run.contacts_gained += !all0.count(e);
+        run.contacts_gained += !s0.touching.count(e);
     const PairSet sliding1 = sliding_pairs(p);
     run.sliding_end = static_cast<int>(sliding1.size());
     for (const auto& s : sliding1)
-        run.newly_sliding += !sliding0.count(s);
+        run.newly_sliding += !s0.sliding.count(s);
     run.delta_phi = p.phi() - phi0;
     run.kinetic_end = md::kinetic_energy_per_particle(p);
-    run.held = run.stopped && std::abs(run.delta_phi) <= o.phi_tolerance &&
-               run.backbone_contacts_lost <= o.lost_fraction * static_cast<double>(backbone.size());
+    run.held =
+        run.stopped && std::abs(run.delta_phi) <= o.phi_tolerance &&
+        run.backbone_contacts_lost <= o.lost_fraction * static_cast<double>(s0.backbone.size());
     return run;
 }
 
@@ -130,10 +127,12 @@ DivalentTestResult divalent_test(const Packing& p, const DivalentTestOptions& o)
     const rigidity::MechanismCount mc = rigidity::count_mechanisms(p, f, G);
     r.divalent = mc.divalent;
 
-    PairSet backbone;
+    StartContacts s0;
     for (std::size_t k = 0; k < p.contacts.size(); ++k)
         if (b.contact_in_backbone[k] && p.contacts[k].N > 0.0)
-            backbone.emplace(p.contacts[k].i, p.contacts[k].j);
+            s0.backbone.emplace(p.contacts[k].i, p.contacts[k].j);
+    s0.touching = touching_pairs(p);
+    s0.sliding = sliding_pairs(p);
 
     // Candidates: mechanisms in ker G, by decreasing contact force.
     auto force_of = [&](const rigidity::DivalentMechanism& m) {
@@ -163,11 +162,11 @@ DivalentTestResult divalent_test(const Packing& p, const DivalentTestOptions& o)
         // contact points, at distance D/2, so m (w0 D)^2 / (D/2) = 2 m w0^2 D.
         c.w0 = std::sqrt(o.centrifugal * F / (2.0 * p.mass(m->sphere) * m->D));
         c.speed = c.w0 * m->velocity.norm();
-        c.with_new = drive(p, *m, c.w0, backbone, true, o);
-        c.without_new = drive(p, *m, c.w0, backbone, false, o);
+        c.with_new = drive(p, s0, *m, c.w0, true, o);
+        c.without_new = drive(p, s0, *m, c.w0, false, o);
         r.cases.push_back(c);
     }
-    if (!cand.empty()) r.control = drive(p, *cand.front(), 0.0, backbone, true, o);
+    if (!cand.empty()) r.control = drive(p, s0, *cand.front(), 0.0, true, o);
     return r;
 }
 

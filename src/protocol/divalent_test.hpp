@@ -52,7 +52,7 @@ struct DivalentRun {
     double delta_phi = 0.0;                          ///< Phi(end) - Phi(start)
     int backbone_contacts_lost = 0; ///< force-carrying backbone contacts that opened
     int contacts_gained = 0;        ///< contacts at the end that were not there at the start
-    int sliding_start = 0;          ///< contacts with |T| >= (1 - 1e-6) mu N at the start
+    int sliding_start = 0;          ///< analysis::at_coulomb_limit at the start
     int sliding_end = 0;            ///< ... at the end
     int newly_sliding = 0;          ///< sliding at the end, not at the start
     double kinetic_end = 0.0;       ///< kinetic energy per particle at the end, P a^3
