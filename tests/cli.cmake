@@ -12,3 +12,10 @@ if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
                    ${MPIEXEC_EXECUTABLE})
   set_tests_properties(paper_mpi PROPERTIES TIMEOUT 120)
 endif()
+# Same bits as before for the shipped recipes at n = 500 (digests of one build configuration:
+# a -march=native build computes other bits, so the guard is only registered without it).
+if(NOT GRANPACK_NATIVE)
+  add_test(NAME recipes_same_bits
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/digest.sh $<TARGET_FILE:granpack>)
+  set_tests_properties(recipes_same_bits PROPERTIES TIMEOUT 600)
+endif()
