@@ -1,6 +1,6 @@
 # Analysis layer tests (SPEC section 7): bond order on lattices, rattlers, motifs, forces,
-# g(r), z(h), LAMMPS import, the JSON report.
+# g(r), z(h), the JSON report.
 granpack_add_test(test_analysis test_analysis_order.cpp test_analysis_network.cpp
-                  test_analysis_structure.cpp test_analysis_lammps.cpp test_analysis_report.cpp
+                  test_analysis_structure.cpp test_analysis_report.cpp
                   test_analysis_treatment2.cpp
                   LIBS granpack_analysis)

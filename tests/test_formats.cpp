@@ -5,6 +5,7 @@
 #include "geometry/lattice.hpp"
 #include "io/formats.hpp"
 #include "io/formats_picture.hpp"
+#include "io/text_file.hpp"
 #include "protocol/recipe.hpp"
 
 #include <gtest/gtest.h>
@@ -182,7 +183,7 @@ TEST(Formats, TextRoundTripsAreExact) {
     }
 }
 
-TEST(Formats, DumpRoundTripThroughTheAnalysisReader) {
+TEST(Formats, DumpRoundTripIsExactToAFewUlps) {
     const Packing& p = equilibrated();
     const std::string path = tmp("rt.dump");
     io::write_lammps_dump(path, p);
@@ -326,6 +327,52 @@ TEST(Formats, MalformedFilesNameTheLine) {
     } catch (const io::FileError& e) {
         EXPECT_NE(std::string(e.what()).find("no such file"), std::string::npos);
     }
+}
+
+// The one text reader of the data, dump and xyz readers: lines counted with CRLF ends and
+// blank lines, numbers read exactly (shortest decimal forms round-trip), every error naming
+// file, line and field.
+TEST(TextReader, CountsLinesParsesExactlyAndNamesFileLineAndField) {
+    const std::string path = tmp("reader.txt");
+    std::ofstream(path, std::ios::binary) << "first line\r\n\n0.1 +2.5e-3 7 inf\r\n-12 1.5x\n";
+    io::TextReader rd(path);
+    std::string line;
+    ASSERT_TRUE(rd.next(line));
+    EXPECT_EQ(line, "first line"); // '\r' dropped
+    ASSERT_TRUE(rd.next(line));
+    EXPECT_TRUE(io::blank(line));
+    const auto t = io::split(rd.need("numbers"));
+    ASSERT_EQ(t.size(), 4u);
+    EXPECT_EQ(rd.line_number(), 3);
+    EXPECT_EQ(rd.number(t[0], "x"), 0.1);
+    EXPECT_EQ(rd.number(t[1], "x"), 2.5e-3);
+    EXPECT_EQ(rd.integer(t[2], "count"), 7);
+    auto error = [&](auto&& f) -> std::string {
+        try {
+            f();
+        } catch (const io::FileError& e) {
+            return e.what();
+        }
+        return "no error";
+    };
+    EXPECT_EQ(error([&] { rd.number(t[3], "radius"); }), path + ":3: radius 'inf' is not finite");
+    EXPECT_EQ(error([&] { rd.integer(t[0], "atom id"); }),
+              path + ":3: atom id '0.1' is not an integer");
+    const auto u = io::split(rd.need("more"));
+    EXPECT_EQ(rd.integer(u[0], "id"), -12);
+    EXPECT_EQ(error([&] { rd.number(u[1], "vx"); }), path + ":4: vx '1.5x' is not a number");
+    EXPECT_EQ(error([&] { rd.need("an atom line"); }),
+              path + ":4: unexpected end of file, expected an atom line");
+    EXPECT_EQ(error([&] { io::TextReader missing(tmp("missing.txt")); }),
+              tmp("missing.txt") + ": no such file");
+    // What fmt writes as the shortest form reads back to the same bits.
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u01(-1e3, 1e3);
+    for (int k = 0; k < 1000; ++k) {
+        const double x = u01(rng);
+        EXPECT_EQ(*io::to_double(fmt::format("{}", x)), x);
+    }
+    EXPECT_EQ(io::strip_comment("Atoms # sphere"), "Atoms ");
 }
 
 // Debian's /usr/bin/lmp reads our data file: same atoms and the same box. It then writes its

@@ -1,12 +1,12 @@
 #include "cli/commands.hpp"
 
-#include "analysis/lammps_dump.hpp"
 #include "analysis/report.hpp"
 #include "cli/prepare.hpp"
 #include "cli/progress.hpp"
 #include "cli/summary.hpp"
 #include "edmd/stages.hpp"
 #include "geometry/lattice.hpp"
+#include "io/formats.hpp"
 #include "io/packing_file.hpp"
 #include "md/engine.hpp"
 #include "md/equilibrium.hpp"
@@ -231,14 +231,14 @@ int run_analyze() {
         Packing p;
         bool tangential_known = true;
         if (is_lammps_dump(f, a.format)) {
-            analysis::LammpsImportOptions io_opt;
-            io_opt.material.kappa = a.kappa;
-            io_opt.material.mu = a.mu_text.empty() ? a.mu : parse_mu(a.mu_text);
-            io_opt.material.nu = a.nu;
+            io::ImportOptions io_opt;
+            io_opt.kappa = a.kappa;
+            io_opt.mu = a.mu_text.empty() ? a.mu : parse_mu(a.mu_text);
+            io_opt.nu = a.nu;
             io_opt.pressure_kPa = a.P_kPa;
             try {
-                p = analysis::read_lammps_dump(f, io_opt).packing;
-            } catch (const std::exception& e) {
+                p = io::read_lammps_dump(f, io_opt).packing;
+            } catch (const io::FileError& e) {
                 throw UsageError(e.what());
             }
             tangential_known = false;

@@ -1,9 +1,20 @@
-# The HDF5 packing file (packing_file.cpp) and the exchange formats of docs/FORMATS.md
-# (formats.cpp: LAMMPS data and dump, extended XYZ, VTK XML; formats_picture.cpp: render, PNG).
+# The HDF5 packing file (packing_file.cpp, docs/FORMAT.md), the exchange formats of
+# docs/IMPORT_EXPORT.md read and written through one text reader (text_file.cpp: formats.cpp for
+# LAMMPS data, extended XYZ and VTK XML; lammps_dump.cpp; formats_picture.cpp: render, PNG), and
+# the files granpack ships (shipped_files.cpp: scripts/, data/).
 find_package(PNG REQUIRED)
-add_library(granpack_io STATIC packing_file.cpp formats.cpp formats_picture.cpp)
+add_library(granpack_io STATIC packing_file.cpp text_file.cpp formats.cpp lammps_dump.cpp
+                               formats_picture.cpp shipped_files.cpp)
 target_include_directories(granpack_io PRIVATE ${HDF5_INCLUDE_DIRS})
-# analysis/ for the LAMMPS dump reader, rebuilt contacts and the .vtu per-sphere fields.
-target_link_libraries(granpack_io PUBLIC granpack_geometry PRIVATE ${HDF5_C_LIBRARIES}
-                      granpack_analysis granpack_contact fmt::fmt PNG::PNG)
+# analysis/ for contacts rebuilt from overlaps (io::rebuild_contacts) and the .vtu per-sphere
+# fields.
+target_link_libraries(granpack_io PUBLIC granpack_geometry fmt::fmt PRIVATE ${HDF5_C_LIBRARIES}
+                      granpack_analysis granpack_contact PNG::PNG)
 target_compile_definitions(granpack_io PRIVATE ${HDF5_DEFINITIONS})
+# A binary run from its build tree finds scripts/ and data/ in the source tree.
+set_source_files_properties(shipped_files.cpp PROPERTIES
+                            COMPILE_DEFINITIONS GRANPACK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# An installed binary finds them in PREFIX/share/granpack (plot.py is installed with the
+# Python module, src/python/CMakeLists.txt).
+install(FILES ${CMAKE_SOURCE_DIR}/scripts/paper_report.py ${CMAKE_SOURCE_DIR}/data/paper_targets.json
+        DESTINATION share/granpack)

@@ -1,105 +1,25 @@
-// io/ owns files: the HDF5 packing file and the exchange formats of docs/FORMATS.md. It reads and
-// writes Packings and never decides physics. It may call geometry/, and analysis/.
+// io/ owns files: the HDF5 packing file (docs/FORMAT.md) and the exchange formats of
+// docs/IMPORT_EXPORT.md. It reads and writes Packings and never decides physics. It may call
+// geometry/, and analysis/ for contacts rebuilt from overlaps and the per-sphere fields of .vtu.
 #include "io/formats.hpp"
 
 #include "analysis/backbone.hpp"
 #include "analysis/bond_order.hpp"
-#include "analysis/lammps_dump.hpp"
 #include "analysis/pairs.hpp"
-#include "contact/hertz_mindlin.hpp"
 #include "granpack/version.hpp"
+#include "io/text_file.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <numeric>
-#include <sstream>
 
 namespace granpack::io {
 
 namespace {
-
-/// Reads a text file line by line and names the line in every error.
-class LineReader {
-  public:
-    explicit LineReader(const std::string& path) : path_(path), in_(path) {
-        if (!std::filesystem::exists(path)) throw FileError(path + ": no such file");
-        if (!in_) throw FileError(path + ": cannot open");
-    }
-    bool next(std::string& line) {
-        if (!std::getline(in_, line)) return false;
-        ++line_;
-        if (!line.empty() && line.back() == '\r') line.pop_back();
-        return true;
-    }
-    std::string need(const std::string& what) {
-        std::string line;
-        if (!next(line)) fail("unexpected end of file, expected " + what);
-        return line;
-    }
-    [[noreturn]] void fail(const std::string& why) const {
-        throw FileError(path_ + ":" + std::to_string(line_) + ": " + why);
-    }
-    const std::string& path() const { return path_; }
-
-  private:
-    std::string path_;
-    std::ifstream in_;
-    long line_ = 0;
-};
-
-std::vector<std::string> split(const std::string& s) {
-    std::vector<std::string> out;
-    std::istringstream in(s);
-    for (std::string t; in >> t;)
-        out.push_back(t);
-    return out;
-}
-
-std::string strip_comment(const std::string& s) {
-    const auto k = s.find('#');
-    return k == std::string::npos ? s : s.substr(0, k);
-}
-
-bool blank(const std::string& s) {
-    return s.find_first_not_of(" \t") == std::string::npos;
-}
-
-/// Locale-independent; accepts inf and nan. nullopt unless the whole token is a number.
-std::optional<double> to_double(const std::string& t) {
-    double x = 0.0;
-    const char* end = t.data() + t.size();
-    const char* b = t.data();
-    if (b != end && *b == '+') ++b;
-    const auto [ptr, ec] = std::from_chars(b, end, x);
-    if (ec != std::errc() || ptr != end) return std::nullopt;
-    return x;
-}
-
-std::optional<long> to_long(const std::string& t) {
-    long x = 0;
-    const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), x);
-    if (ec != std::errc() || ptr != t.data() + t.size()) return std::nullopt;
-    return x;
-}
-
-double number(const LineReader& rd, const std::string& t, const char* what) {
-    const auto x = to_double(t);
-    if (!x) rd.fail(std::string(what) + " '" + t + "' is not a number");
-    if (!std::isfinite(*x)) rd.fail(std::string(what) + " '" + t + "' is not finite");
-    return *x;
-}
-
-long integer(const LineReader& rd, const std::string& t, const char* what) {
-    const auto x = to_long(t);
-    if (!x) rd.fail(std::string(what) + " '" + t + "' is not an integer");
-    return *x;
-}
 
 /// x - lo wrapped into [0, L); values already inside are kept bit for bit (a round trip
 /// through a file must not move a sphere by an ulp).
@@ -120,7 +40,7 @@ std::string material_pairs(const Packing& p) {
 
 /// Apply key=value pairs written by material_pairs, then the overrides of `opt`.
 void apply_material(Packing& p, const std::map<std::string, std::string>& kv,
-                    const ImportOptions& opt, const LineReader& rd) {
+                    const ImportOptions& opt, const TextReader& rd) {
     auto get = [&](const char* key, double& target) {
         const auto it = kv.find(key);
         if (it == kv.end()) return;
@@ -154,7 +74,7 @@ void apply_material(Packing& p, const std::map<std::string, std::string>& kv,
 }
 
 /// key=value pairs of a line; values may be double-quoted ("T T T").
-std::map<std::string, std::string> key_values(const std::string& s, const LineReader& rd) {
+std::map<std::string, std::string> key_values(const std::string& s, const TextReader& rd) {
     std::map<std::string, std::string> kv;
     std::size_t k = 0;
     while (k < s.size()) {
@@ -196,26 +116,6 @@ void finish_import(Packing& p, const std::string& path, const std::string& what)
     p.recipe = "imported from " + what + " " + path;
     rebuild_contacts(p, path);
 }
-
-class Output {
-  public:
-    explicit Output(const std::string& path) : path_(path) {}
-    fmt::memory_buffer& buf() { return buf_; }
-    template <class... T>
-    void operator()(fmt::format_string<T...> f, T&&... args) {
-        fmt::format_to(std::back_inserter(buf_), f, std::forward<T>(args)...);
-    }
-    void close() {
-        std::ofstream out(path_, std::ios::binary | std::ios::trunc);
-        if (!out) throw FileError(path_ + ": cannot create the file");
-        out.write(buf_.data(), static_cast<std::streamsize>(buf_.size()));
-        if (!out) throw FileError(path_ + ": cannot write");
-    }
-
-  private:
-    std::string path_;
-    fmt::memory_buffer buf_;
-};
 
 std::string extension(const std::string& path) {
     std::string e = std::filesystem::path(path).extension().string();
@@ -278,7 +178,7 @@ void rebuild_contacts(Packing& p, const std::string& path) {
 // ---------------------------------------------------------------------------------- LAMMPS data
 
 void write_lammps_data(const std::string& path, const Packing& p) {
-    Output o(path);
+    TextWriter o(path);
     o("LAMMPS data file (atom_style sphere, units lj, a = 1) written by granpack {}; granpack: "
       "{}\n\n",
       granpack::version, material_pairs(p));
@@ -300,7 +200,7 @@ void write_lammps_data(const std::string& path, const Packing& p) {
 }
 
 Imported read_lammps_data(const std::string& path, const ImportOptions& opt) {
-    LineReader rd(path);
+    TextReader rd(path);
     std::string line = rd.need("the title line");
     std::map<std::string, std::string> kv;
     if (const auto k = line.find("granpack:"); k != std::string::npos)
@@ -342,17 +242,17 @@ Imported read_lammps_data(const std::string& path, const ImportOptions& opt) {
         if (ends_with({"xlo", "xhi"}) || ends_with({"ylo", "yhi"}) || ends_with({"zlo", "zhi"})) {
             if (t.size() != 4) rd.fail("box line must read 'lo hi xlo xhi'");
             const int a = t[2][0] - 'x';
-            lo[a] = number(rd, t[0], "box bound");
-            hi[a] = number(rd, t[1], "box bound");
+            lo[a] = rd.number(t[0], "box bound");
+            hi[a] = rd.number(t[1], "box bound");
             if (!(hi[a] > lo[a])) rd.fail("box bounds must satisfy lo < hi");
             have_box |= 1 << a;
         } else if (ends_with({"xy", "xz", "yz"})) {
             rd.fail("triclinic box (xy xz yz): only orthogonal periodic boxes are read");
         } else if (ends_with({"atoms"}) && t.size() == 2) {
-            natoms = integer(rd, t[0], "number of atoms");
+            natoms = rd.integer(t[0], "number of atoms");
             if (natoms < 0) rd.fail("number of atoms must be >= 0");
         } else if (ends_with({"atom", "types"}) && t.size() == 3) {
-            ntypes = integer(rd, t[0], "number of atom types");
+            ntypes = rd.integer(t[0], "number of atom types");
         } else if (ends_with({"bonds"}) || ends_with({"angles"}) || ends_with({"dihedrals"}) ||
                    ends_with({"impropers"}) || ends_with({"types"}) || ends_with({"ellipsoids"}) ||
                    ends_with({"lines"}) || ends_with({"triangles"}) || ends_with({"bodies"}) ||
@@ -392,25 +292,25 @@ Imported read_lammps_data(const std::string& path, const ImportOptions& opt) {
                     rd.fail("atom line has " + std::to_string(t.size()) +
                             " columns; atom_style sphere needs 7 (id type diameter density x y "
                             "z) or 10 (with image flags)");
-                ids.push_back(integer(rd, t[0], "atom id"));
-                const long type = integer(rd, t[1], "atom type");
+                ids.push_back(rd.integer(t[0], "atom id"));
+                const long type = rd.integer(t[1], "atom type");
                 if (type < 1 || type > ntypes)
                     rd.fail("atom type out of range 1.." + std::to_string(ntypes));
-                const double d = number(rd, t[2], "diameter");
+                const double d = rd.number(t[2], "diameter");
                 if (!(d > 0.0))
                     rd.fail("diameter must be positive (point particles are not spheres)");
                 R.push_back(0.5 * d);
-                x.emplace_back(number(rd, t[4], "x"), number(rd, t[5], "y"), number(rd, t[6], "z"));
+                x.emplace_back(rd.number(t[4], "x"), rd.number(t[5], "y"), rd.number(t[6], "z"));
             });
         } else if (section == "Velocities") {
             read_entries(natoms, [&](const std::vector<std::string>& t) {
                 if (t.size() != 7)
                     rd.fail("velocity line has " + std::to_string(t.size()) +
                             " columns; atom_style sphere needs 7 (id vx vy vz wx wy wz)");
-                const long id = integer(rd, t[0], "atom id");
+                const long id = rd.integer(t[0], "atom id");
                 vel[id] = {
-                    Vec3(number(rd, t[1], "vx"), number(rd, t[2], "vy"), number(rd, t[3], "vz")),
-                    Vec3(number(rd, t[4], "wx"), number(rd, t[5], "wy"), number(rd, t[6], "wz"))};
+                    Vec3(rd.number(t[1], "vx"), rd.number(t[2], "vy"), rd.number(t[3], "vz")),
+                    Vec3(rd.number(t[4], "wx"), rd.number(t[5], "wy"), rd.number(t[6], "wz"))};
             });
         } else if (section == "Masses") {
             read_entries(ntypes, [&](const std::vector<std::string>& t) {
@@ -454,48 +354,10 @@ Imported read_lammps_data(const std::string& path, const ImportOptions& opt) {
     return Imported{std::move(p), false, Format::lammps_data};
 }
 
-// ---------------------------------------------------------------------------------- LAMMPS dump
-
-void write_lammps_dump(const std::string& path, const Packing& p) {
-    Output o(path);
-    o("ITEM: TIMESTEP\n{}\nITEM: NUMBER OF ATOMS\n{}\nITEM: BOX BOUNDS pp pp pp\n", p.steps,
-      p.size());
-    o("0 {}\n0 {}\n0 {}\n", p.cell.L.x(), p.cell.L.y(), p.cell.L.z());
-    o("ITEM: ATOMS id type x y z radius vx vy vz\n");
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        const Vec3 v = i < p.v.size() ? p.v[i] : Vec3::Zero();
-        o("{} 1 {} {} {} {} {} {} {}\n", i + 1, p.r[i].x(), p.r[i].y(), p.r[i].z(), p.R[i], v.x(),
-          v.y(), v.z());
-    }
-    o.close();
-}
-
-Imported read_lammps_dump(const std::string& path, const ImportOptions& opt) {
-    if (!std::filesystem::exists(path)) throw FileError(path + ": no such file");
-    analysis::LammpsImportOptions lo;
-    if (opt.kappa) lo.material.kappa = *opt.kappa;
-    if (opt.mu) lo.material.mu = *opt.mu;
-    if (opt.nu) lo.material.nu = *opt.nu;
-    if (opt.zeta) lo.material.zeta = *opt.zeta;
-    if (opt.pressure_kPa) lo.pressure_kPa = *opt.pressure_kPa;
-    lo.frame = opt.frame;
-    try {
-        analysis::ImportedPacking ip = analysis::read_lammps_dump(path, lo);
-        ip.packing.steps = static_cast<std::uint64_t>(std::max(0L, ip.timestep));
-        return Imported{std::move(ip.packing), false, Format::lammps_dump};
-    } catch (const FileError&) {
-        throw;
-    } catch (const std::invalid_argument& e) {
-        throw FileError(path + ": cannot find the contacts: " + e.what());
-    } catch (const std::runtime_error& e) {
-        throw FileError(e.what()); // already "FILE:LINE: reason"
-    }
-}
-
 // ---------------------------------------------------------------------------------- extended XYZ
 
 void write_xyz(const std::string& path, const Packing& p) {
-    Output o(path);
+    TextWriter o(path);
     o("{}\n", p.size());
     o("Lattice=\"{} 0 0 0 {} 0 0 0 {}\" Properties=species:S:1:pos:R:3:radius:R:1:velo:R:3:"
       "omega:R:3 pbc=\"T T T\" {}\n",
@@ -510,7 +372,7 @@ void write_xyz(const std::string& path, const Packing& p) {
 }
 
 Imported read_xyz(const std::string& path, const ImportOptions& opt) {
-    LineReader rd(path);
+    TextReader rd(path);
     Packing chosen;
     std::map<std::string, std::string> chosen_kv;
     int index = 0;
@@ -520,7 +382,7 @@ Imported read_xyz(const std::string& path, const ImportOptions& opt) {
         if (blank(line)) continue;
         const auto head = split(line);
         if (head.size() != 1) rd.fail("expected the number of atoms alone on the line");
-        const long n = integer(rd, head[0], "number of atoms");
+        const long n = rd.integer(head[0], "number of atoms");
         if (n < 0) rd.fail("number of atoms must be >= 0");
         const std::string comment = rd.need("the comment line (Lattice=... Properties=...)");
         const auto kv = key_values(comment, rd);
@@ -531,7 +393,7 @@ Imported read_xyz(const std::string& path, const ImportOptions& opt) {
         Packing p;
         for (int a = 0; a < 3; ++a)
             for (int b = 0; b < 3; ++b) {
-                const double c = number(rd, lv[3 * a + b], "lattice component");
+                const double c = rd.number(lv[3 * a + b], "lattice component");
                 if (a == b)
                     p.cell.L[a] = c;
                 else if (c != 0.0)
@@ -559,7 +421,7 @@ Imported read_xyz(const std::string& path, const ImportOptions& opt) {
         int col = 0, c_pos = -1, c_rad = -1, c_vel = -1, c_omega = -1;
         for (std::size_t k = 0; k < parts.size(); k += 3) {
             const std::string& name = parts[k];
-            const long count = integer(rd, parts[k + 2], "property column count");
+            const long count = rd.integer(parts[k + 2], "property column count");
             if (count < 1) rd.fail("property '" + name + "' has no columns");
             const bool real = parts[k + 1] == "R";
             if (name == "pos" && real && count == 3)
@@ -585,19 +447,19 @@ Imported read_xyz(const std::string& path, const ImportOptions& opt) {
                         std::to_string(col));
             Vec3 r;
             for (int a = 0; a < 3; ++a)
-                r[a] = wrap_coordinate(number(rd, t[c_pos + a], "position"), 0.0, p.cell.L[a]);
+                r[a] = wrap_coordinate(rd.number(t[c_pos + a], "position"), 0.0, p.cell.L[a]);
             p.r.push_back(r);
-            const double R = number(rd, t[c_rad], "radius");
+            const double R = rd.number(t[c_rad], "radius");
             if (!(R > 0.0)) rd.fail("radius must be positive");
             p.R.push_back(R);
             if (c_vel >= 0)
-                p.v.emplace_back(number(rd, t[c_vel], "velocity"),
-                                 number(rd, t[c_vel + 1], "velocity"),
-                                 number(rd, t[c_vel + 2], "velocity"));
+                p.v.emplace_back(rd.number(t[c_vel], "velocity"),
+                                 rd.number(t[c_vel + 1], "velocity"),
+                                 rd.number(t[c_vel + 2], "velocity"));
             if (c_omega >= 0)
-                p.omega.emplace_back(number(rd, t[c_omega], "omega"),
-                                     number(rd, t[c_omega + 1], "omega"),
-                                     number(rd, t[c_omega + 2], "omega"));
+                p.omega.emplace_back(rd.number(t[c_omega], "omega"),
+                                     rd.number(t[c_omega + 1], "omega"),
+                                     rd.number(t[c_omega + 2], "omega"));
         }
         if (opt.frame < 0 || index == opt.frame) {
             chosen = std::move(p);
@@ -655,7 +517,7 @@ void write_vtu(const std::string& path, const Packing& p, const SphereFields& f)
         }
     }
     const std::size_t np = points.size(), nc = n + p.contacts.size();
-    Output o(path);
+    TextWriter o(path);
     o("<?xml version=\"1.0\"?>\n");
     o("<!-- granpack {}: spheres (points 0..{}) and contact network; reduced units a = 1 -->\n",
       granpack::version, n == 0 ? 0 : n - 1);

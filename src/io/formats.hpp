@@ -1,7 +1,7 @@
 #pragma once
-// io/ owns files: the HDF5 packing file and the exchange formats of docs/FORMATS.md. It reads and
-// writes Packings and never decides physics. It may call geometry/, and analysis/ for the
-// LAMMPS dump reader, contacts rebuilt from overlaps and the per-sphere fields of .vtu files.
+// io/ owns files: the HDF5 packing file (docs/FORMAT.md) and the exchange formats of
+// docs/IMPORT_EXPORT.md. It reads and writes Packings and never decides physics. It may call
+// geometry/, and analysis/ for contacts rebuilt from overlaps and the per-sphere fields of .vtu.
 #include "geometry/packing.hpp"
 #include "io/packing_file.hpp"
 
@@ -11,7 +11,7 @@
 
 namespace granpack::io {
 
-/// The file formats granpack reads and writes (docs/FORMATS.md).
+/// The file formats granpack reads and writes (docs/IMPORT_EXPORT.md).
 enum class Format {
     h5,          ///< granpack HDF5 packing file: the full state (read and write)
     lammps_data, ///< LAMMPS data file, atom_style sphere (read and write)
@@ -65,10 +65,11 @@ void write_lammps_data(const std::string& path, const Packing& p);
 Imported read_lammps_data(const std::string& path, const ImportOptions& opt = {});
 
 /// LAMMPS text dump, one snapshot: ITEM: ATOMS id type x y z radius vx vy vz, timestep =
-/// Packing::steps, box [0, L_a) pp pp pp.
+/// Packing::steps, box [0, L_a) pp pp pp (io/lammps_dump.cpp).
 void write_lammps_dump(const std::string& path, const Packing& p);
-/// Through analysis::read_lammps_dump: lengths are divided by the mean diameter (exact for
-/// equal spheres of diameter 1), velocities are not imported (zero), contacts rebuilt.
+/// read_lammps_dump_snapshot(path, opt).imported (io/lammps_dump.hpp): lengths are divided by
+/// the mean diameter (exact for equal spheres of diameter 1), velocities are not imported
+/// (zero), contacts rebuilt.
 Imported read_lammps_dump(const std::string& path, const ImportOptions& opt = {});
 
 /// Extended XYZ: Lattice="Lx 0 0 0 Ly 0 0 0 Lz" Properties=species:S:1:pos:R:3:radius:R:1:
@@ -99,7 +100,8 @@ void write_vtu(const std::string& path, const Packing& p, const SphereFields& fi
 
 /// Contacts of a packing read without them: every pair with R_i + R_j - r > 0, N from the
 /// Hertz law of p.material, T = 0, n the unit branch vector. Throws FileError (naming
-/// `path`) when the cell is too small for the cell list.
+/// `path`) when the cell is too small for the cell list. Every text reader comes here: the one
+/// call into the overlap search of the layers below.
 void rebuild_contacts(Packing& p, const std::string& path);
 
 } // namespace granpack::io

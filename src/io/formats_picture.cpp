@@ -1,5 +1,6 @@
-// io/ owns files: the HDF5 packing file and the exchange formats of docs/FORMATS.md. It reads and
-// writes Packings and never decides physics. It may call geometry/, and analysis/.
+// io/ owns files: the HDF5 packing file (docs/FORMAT.md) and the exchange formats of
+// docs/IMPORT_EXPORT.md. It reads and writes Packings and never decides physics. It may call
+// geometry/, and analysis/ for contacts rebuilt from overlaps and the per-sphere fields of .vtu.
 #include "io/formats_picture.hpp"
 
 #include "io/packing_file.hpp"

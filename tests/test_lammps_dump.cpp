@@ -1,6 +1,6 @@
-// Tests of analysis/ LAMMPS dump import: columns, frames, units, Hertz contacts, error
-// messages naming file and line, and a dump written by the Debian lammps binary itself.
-#include "analysis/lammps_dump.hpp"
+// Tests of io/ LAMMPS dump import: columns, frames, units, Hertz contacts, error messages
+// naming file, line and field, and a dump written by the Debian lammps binary itself.
+#include "io/lammps_dump.hpp"
 
 #include "contact/hertz_mindlin.hpp"
 
@@ -12,14 +12,14 @@
 #include <sstream>
 
 using namespace granpack;
-using namespace granpack::analysis;
+using namespace granpack::io;
 namespace fs = std::filesystem;
 
 namespace {
 
 fs::path scratch(const std::string& name) {
     const fs::path dir =
-        fs::temp_directory_path() / ("granpack_test_analysis_" + std::to_string(::getpid()));
+        fs::temp_directory_path() / ("granpack_test_lammps_dump_" + std::to_string(::getpid()));
     fs::create_directories(dir);
     return dir / name;
 }
@@ -40,8 +40,8 @@ std::string header(int natoms, const char* bounds = "pp pp pp", double L = 10.0,
 
 std::string error_of(const fs::path& f) {
     try {
-        read_lammps_dump(f.string());
-    } catch (const std::runtime_error& e) {
+        read_lammps_dump_snapshot(f.string());
+    } catch (const FileError& e) {
         return e.what();
     }
     return "";
@@ -58,12 +58,13 @@ TEST(LammpsDump, ReadsLastFrameScalesAndBuildsHertzContacts) {
                  header(3, "pp pp pp", 10.0, 200) +
                  "ITEM: ATOMS id type x y z radius\n7 1 -0.99 4 4 1\n3 1 7.03 4 4 1\n"
                  "5 1 3 7 1 1\n");
-    LammpsImportOptions opt;
-    opt.material.kappa = 1e4;
-    const ImportedPacking imp = read_lammps_dump(f.string(), opt);
-    const Packing& p = imp.packing;
+    ImportOptions opt;
+    opt.kappa = 1e4;
+    const LammpsDump imp = read_lammps_dump_snapshot(f.string(), opt);
+    const Packing& p = imp.imported.packing;
     EXPECT_EQ(imp.timestep, 200);
-    EXPECT_FALSE(imp.tangential_forces_known);
+    EXPECT_EQ(p.steps, 200u);
+    EXPECT_FALSE(imp.imported.tangential_forces_known);
     EXPECT_DOUBLE_EQ(imp.length_unit, 2.0);
     ASSERT_EQ(p.size(), 3u);
     EXPECT_EQ(imp.ids, (std::vector<long>{3, 5, 7}));
@@ -84,9 +85,9 @@ TEST(LammpsDump, ReadsLastFrameScalesAndBuildsHertzContacts) {
     EXPECT_EQ(c.T, Vec3::Zero());
 
     opt.frame = 0;
-    const ImportedPacking first = read_lammps_dump(f.string(), opt);
+    const LammpsDump first = read_lammps_dump_snapshot(f.string(), opt);
     EXPECT_EQ(first.timestep, 100);
-    EXPECT_TRUE(first.packing.contacts.empty());
+    EXPECT_TRUE(first.imported.packing.contacts.empty());
 }
 
 TEST(LammpsDump, DiameterAndScaledColumns) {
@@ -114,9 +115,16 @@ TEST(LammpsDump, ErrorsNameFileLineAndReason) {
     EXPECT_EQ(error_of(d), d.string() + ":10: unexpected end of file, expected an atom line");
     const fs::path e = scratch("badnumber.dump");
     write(e, header(1) + "ITEM: ATOMS id type x y z radius\n1 1 0 zero 0 0.5\n");
-    EXPECT_EQ(error_of(e), e.string() + ":10: a number could not be read");
+    EXPECT_EQ(error_of(e), e.string() + ":10: position 'zero' is not a number");
+    const fs::path g = scratch("badid.dump");
+    write(g, header(1) + "ITEM: ATOMS id type x y z radius\n1.5 1 0 0 0 0.5\n");
+    EXPECT_EQ(error_of(g), g.string() + ":10: atom id '1.5' is not an integer");
+    const fs::path h = scratch("badbox.dump");
+    write(h, "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp pp pp\n0 1\n"
+             "0 x\n");
+    EXPECT_EQ(error_of(h), h.string() + ":7: box bound 'x' is not a number");
     EXPECT_EQ(error_of(scratch("missing.dump")),
-              scratch("missing.dump").string() + ": cannot open file");
+              scratch("missing.dump").string() + ": no such file");
 }
 
 TEST(LammpsDump, SamePositionsAsTheLammpsBinaryWrote) {
@@ -134,8 +142,9 @@ TEST(LammpsDump, SamePositionsAsTheLammpsBinaryWrote) {
     const std::string cmd = "cd '" + dir.string() + "' && /usr/bin/lmp -in in.lmp -log none " +
                             "-screen none > lmp.out 2>&1";
     ASSERT_EQ(std::system(cmd.c_str()), 0) << "lammps failed, see " << dir / "lmp.out";
-    const ImportedPacking imp = read_lammps_dump((dir / "dump.txt").string());
-    ASSERT_EQ(imp.packing.size(), 108u);
+    const LammpsDump imp = read_lammps_dump_snapshot((dir / "dump.txt").string());
+    const Packing& p = imp.imported.packing;
+    ASSERT_EQ(p.size(), 108u);
     EXPECT_NEAR(imp.length_unit, 0.8, 1e-14);
     // Data file, atom style sphere: id type diameter density x y z [ix iy iz].
     std::ifstream in(dir / "data.lmp");
@@ -154,9 +163,9 @@ TEST(LammpsDump, SamePositionsAsTheLammpsBinaryWrote) {
         const auto it = std::find(imp.ids.begin(), imp.ids.end(), id);
         ASSERT_NE(it, imp.ids.end());
         const std::size_t k = it - imp.ids.begin();
-        const Vec3 d = imp.packing.cell.branch(imp.packing.r[k], x / 0.8);
+        const Vec3 d = p.cell.branch(p.r[k], x / 0.8);
         EXPECT_LT(d.norm(), 1e-12) << "atom " << id;
-        EXPECT_NEAR(imp.packing.R[k], 0.5, 1e-14);
+        EXPECT_NEAR(p.R[k], 0.5, 1e-14);
         ++matched;
     }
     EXPECT_EQ(matched, 108);
