@@ -19,13 +19,33 @@ targets = json.load(open(targets_path))["states"]
 states = list(results["states"].keys())
 
 
-def dirname(s):
-    return s.replace("'", "p")
+@functools.lru_cache(maxsize=None)
+def state_dirs():
+    """The directory of each state's samples, found through the "state" that each per-sample
+    analysis records: granpack alone names the directories (protocol::state_file_stem)."""
+    dirs = {}
+    for d in sorted(os.listdir(out)):
+        for f in sorted(glob.glob(os.path.join(out, d, "s*.json"))):
+            if f.endswith(".wall.json"):
+                continue
+            try:
+                state = json.load(open(f)).get("state")
+            except (OSError, ValueError, AttributeError):
+                continue
+            if isinstance(state, str):
+                dirs.setdefault(state, os.path.join(out, d))
+            break
+    return dirs
+
+
+def state_files(state, pattern):
+    d = state_dirs().get(state)
+    return sorted(glob.glob(os.path.join(d, pattern))) if d else []
 
 
 @functools.lru_cache(maxsize=None)
 def samples(state):
-    files = sorted(glob.glob(os.path.join(out, dirname(state), "s*.json")))
+    files = state_files(state, "s*.json")
     return [json.load(open(f)) for f in files if not f.endswith(".wall.json")]
 
 
@@ -320,7 +340,7 @@ def sample_number(path):
 
 for s in states:
     walls = []
-    for f in sorted(glob.glob(os.path.join(out, dirname(s), "s*.h5.wall.json")), key=sample_number):
+    for f in sorted(state_files(s, "s*.h5.wall.json"), key=sample_number):
         try:
             walls.append((sample_number(f), float(json.load(open(f))["prepare_wall_s"])))
         except (OSError, ValueError, KeyError):

@@ -7,20 +7,15 @@
 #include "cli/commands.hpp"
 #include "io/formats.hpp"
 #include "io/formats_picture.hpp"
+#include "io/shipped_files.hpp"
 
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
-
-#include <spawn.h>
-#include <sys/wait.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <optional>
-#include <vector>
-
-extern char** environ;
 
 namespace granpack::cli {
 
@@ -122,45 +117,6 @@ int run_convert() {
     return 0;
 }
 
-fs::path executable_dir() {
-    std::error_code ec;
-    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-    return ec ? fs::path() : exe.parent_path();
-}
-
-/// scripts/plot.py: $GRANPACK_PLOT_SCRIPT, next to an installed executable
-/// (PREFIX/share/granpack/plot.py), or in the source tree this binary was built from.
-fs::path plot_script() {
-    std::vector<fs::path> tried;
-    if (const char* env = std::getenv("GRANPACK_PLOT_SCRIPT")) tried.emplace_back(env);
-    const fs::path dir = executable_dir();
-    if (!dir.empty()) tried.push_back(dir.parent_path() / "share" / "granpack" / "plot.py");
-#ifdef GRANPACK_SOURCE_DIR
-    tried.push_back(fs::path(GRANPACK_SOURCE_DIR) / "scripts" / "plot.py");
-#endif
-    std::string list;
-    for (const auto& p : tried) {
-        if (fs::is_regular_file(p)) return p;
-        list += " " + p.string();
-    }
-    throw std::runtime_error("cannot find the plotting script plot.py (looked at:" + list +
-                             "); set GRANPACK_PLOT_SCRIPT");
-}
-
-/// Run argv[0] (looked up in PATH) and wait; returns its exit status.
-int spawn(const std::vector<std::string>& argv) {
-    std::vector<char*> args;
-    for (const auto& s : argv)
-        args.push_back(const_cast<char*>(s.c_str()));
-    args.push_back(nullptr);
-    pid_t pid = 0;
-    if (posix_spawnp(&pid, args[0], nullptr, nullptr, args.data(), environ) != 0)
-        throw std::runtime_error("cannot run '" + argv[0] + "'");
-    int status = 0;
-    if (waitpid(pid, &status, 0) < 0) throw std::runtime_error("lost the child '" + argv[0] + "'");
-    return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
-}
-
 int run_plot() {
     const auto& a = plot_args;
     std::error_code ec;
@@ -185,12 +141,10 @@ int run_plot() {
         out << report.dump(1) << "\n";
         if (!out) throw std::runtime_error(json_path.string() + ": cannot write");
     }
-    std::string python = a.python;
-    if (python.empty()) {
-        const char* env = std::getenv("GRANPACK_PYTHON");
-        python = env ? env : (fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3");
-    }
-    const int rc = spawn({python, plot_script().string(), json_path.string(), "--out", a.out});
+    const std::string python = io::python_interpreter(a.python);
+    // A missing script is an installation fault (exit 1), not a usage error.
+    const fs::path script = io::shipped_file("scripts/plot.py", "GRANPACK_PLOT_SCRIPT");
+    const int rc = io::run_program({python, script.string(), json_path.string(), "--out", a.out});
     if (rc == 3)
         throw std::runtime_error(python + " has no matplotlib: install Debian's python3-matplotlib "
                                           "(apt-get install python3-matplotlib) or pass --python");
@@ -220,8 +174,9 @@ void add_format_commands(CLI::App& app) {
     {
         auto& a = convert_args;
         convert_cmd = app.add_subcommand(
-            "convert", "Convert a packing between formats: .h5, LAMMPS .data/.lmp and "
-                       ".dump/.lammpstrj, .xyz/.extxyz, and .vtu (write only) (docs/FORMATS.md)");
+            "convert",
+            "Convert a packing between formats: .h5, LAMMPS .data/.lmp and "
+            ".dump/.lammpstrj, .xyz/.extxyz, and .vtu (write only) (docs/IMPORT_EXPORT.md)");
         convert_cmd->add_option("in", a.in, "input file")->required();
         convert_cmd->add_option("out", a.out, "output file")->required();
         convert_cmd->add_option("--from", a.from,

@@ -8,9 +8,9 @@
 namespace granpack::cli {
 
 /// `granpack paper`: every sample of every state (and of every extra size of `--sizes`), the
-/// whole analysis, results.json and the report (issue 6). In threads (`--jobs`), or, built with
-/// MPI and run under mpirun, over the ranks: rank 0 schedules and gathers, every rank prepares.
-/// MPI is initialised (and finalised) only by run_paper, only for this command.
+/// whole analysis, results.json and the report (issue 6). The options and how one sample is
+/// prepared and analysed are here; the scheduling (threads, MPI ranks, reuse), results.json and
+/// the report are study/'s (study::run_study, study::write_results, study::write_report).
 void add_paper(CLI::App& app);
 std::optional<int> run_paper();
 

@@ -1,0 +1,31 @@
+#pragma once
+// study/ owns studies of many samples: the task graph, its run over threads or MPI ranks, the
+// reuse of finished samples, results.json and the report. It may call protocol/, io/ and below.
+#include "study/study.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+namespace granpack::study {
+
+/// The statistics of one state over its samples' analyses: for each quantity of the paper's
+/// tables (and x_i, the bond-order indicators per d_c, the rigidity verdicts as fractions) its
+/// mean, sample std and sample count; `wall_s` over the preparation wall times.
+nlohmann::json state_results(const std::vector<nlohmann::json>& reports,
+                             const std::vector<double>& walls);
+
+/// results.json (docs/ANALYSIS.md): n, samples_per_state, `states` (state_results per state
+/// at options.n) and `sizes` (the same per extra n of the finite-size series).
+nlohmann::json results_json(const StudyResults& study);
+
+/// Write results_json into DIR/results.json; returns its path.
+std::string write_results(const StudyResults& study);
+
+/// DIR/report.md and its figures: the shipped scripts/paper_report.py run on DIR with the
+/// paper's values (data/paper_targets.json), both found by io::shipped_file. Throws
+/// std::runtime_error when the script fails.
+void write_report(const std::string& dir);
+
+} // namespace granpack::study

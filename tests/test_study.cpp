@@ -1,0 +1,196 @@
+// Tests of study/: the task graph runs in dependency order (C from the A of the same sample
+// index, each source done before its user starts), finished samples and analyses are reused,
+// results.json holds each quantity's mean, sample std and count, and state names map to
+// directories by the one rule (A' -> Ap). The work on a sample is a stand-in that records what
+// the scheduler asked for, so no dynamics run here.
+#include "geometry/lattice.hpp"
+#include "io/packing_file.hpp"
+#include "protocol/state_name.hpp"
+#include "study/report.hpp"
+#include "study/study.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <mutex>
+#include <thread>
+
+#include <unistd.h>
+
+using namespace granpack;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path fresh_dir(const std::string& name) {
+    const fs::path d =
+        fs::temp_directory_path() / ("granpack_test_study_" + std::to_string(::getpid())) / name;
+    fs::remove_all(d);
+    fs::create_directories(d);
+    return d;
+}
+
+/// What the scheduler asked for, in order: "start STATE sK from SOURCE", "end STATE sK",
+/// "analyse STATE seed".
+struct Recorder {
+    std::mutex m;
+    std::vector<std::string> log;
+    void add(const std::string& s) {
+        std::lock_guard<std::mutex> lk(m);
+        log.push_back(s);
+    }
+    long index(const std::string& s) const {
+        const auto it = std::find(log.begin(), log.end(), s);
+        return it == log.end() ? -1 : it - log.begin();
+    }
+    std::size_t count(const std::string& prefix) const {
+        return static_cast<std::size_t>(std::count_if(
+            log.begin(), log.end(), [&](auto& l) { return l.rfind(prefix, 0) == 0; }));
+    }
+};
+
+/// A stand-in preparation: a small lattice written to the sample's file with the parameters it
+/// was asked for (as prepare_to_file does), after a pause that lets a dependent sample start
+/// early if the scheduler were wrong. Its analysis: phi = 0.6 + 0.01 seed.
+study::SampleWork stand_in(Recorder& rec) {
+    study::SampleWork w;
+    w.prepare = [&rec](const protocol::Recipe&, const protocol::RecipeParams& par,
+                       const study::Sample& s, const std::string& from, bool) {
+        const std::string from_name = from.empty()
+                                          ? "-"
+                                          : fs::path(from).parent_path().filename().string() + "/" +
+                                                fs::path(from).filename().string();
+        rec.add("start " + s.label + " from " + from_name);
+        if (!from.empty() && !fs::exists(from)) throw std::runtime_error("source not there");
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        Packing p = fcc_lattice(2, 0.5, 0.0, par.seed);
+        p.seed = par.seed;
+        p.parameters_json = par.to_json().dump();
+        io::write_packing(s.file, p);
+        rec.add("end " + s.label);
+        return p;
+    };
+    w.analyse = [&rec](const Packing& p) {
+        rec.add("analyse seed " + std::to_string(p.seed));
+        return nlohmann::json{{"phi", 0.6 + 0.01 * static_cast<double>(p.seed)}};
+    };
+    return w;
+}
+
+} // namespace
+
+TEST(Study, StateFileStemSpellsQuotesAsP) {
+    EXPECT_EQ(protocol::state_file_stem("A'"), "Ap");
+    EXPECT_EQ(protocol::state_file_stem("A''"), "App");
+    EXPECT_EQ(protocol::state_file_stem("QS10"), "QS10");
+}
+
+TEST(Study, RunsSourcesFirstReusesFinishedSamplesAndAggregates) {
+    const fs::path dir = fresh_dir("graph");
+    study::StudyOptions o;
+    o.n = 108;
+    o.samples = 2;
+    o.states = {"C", "A'"}; // C needs A, which is added before it
+    o.out = dir.string();
+    o.jobs = 3;
+    Recorder rec;
+    const auto r = study::run_study(o, stand_in(rec));
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->order, (std::vector<std::string>{"A", "C", "A'"}));
+    EXPECT_EQ(r->requested, 2u);
+    ASSERT_EQ(r->samples.size(), 6u);
+    for (int k = 1; k <= 2; ++k) {
+        const std::string s = "s" + std::to_string(k);
+        // Each C starts from the A of its own index, once that A is finished.
+        const long a_end = rec.index("end A " + s);
+        const long c_start = rec.index("start C " + s + " from A/" + s + ".h5");
+        ASSERT_GE(a_end, 0);
+        ASSERT_GE(c_start, 0) << ::testing::PrintToString(rec.log);
+        EXPECT_LT(a_end, c_start);
+        EXPECT_GE(rec.index("start A' " + s + " from -"), 0);
+        EXPECT_TRUE(fs::exists(dir / "Ap" / (s + ".h5")));
+        EXPECT_TRUE(fs::exists(dir / "Ap" / (s + ".json")));
+        EXPECT_TRUE(fs::exists(dir / "C" / (s + ".h5.wall.json")));
+    }
+    // Sample k has seed k: phi 0.61 and 0.62 for every state.
+    const nlohmann::json res = study::results_json(*r);
+    EXPECT_EQ(res["n"], 108);
+    EXPECT_EQ(res["samples_per_state"], 2);
+    for (const char* s : {"A", "C", "A'"}) {
+        const auto& phi = res["states"][s]["phi"];
+        EXPECT_EQ(phi["samples"], 2) << s;
+        EXPECT_NEAR(phi["mean"].get<double>(), 0.615, 1e-12) << s;
+        EXPECT_NEAR(phi["std"].get<double>(), 0.01 / std::sqrt(2.0), 1e-12) << s;
+        EXPECT_EQ(res["states"][s]["wall_s"]["samples"], 2) << s;
+    }
+    // The analyses carry what the report script finds the directories by.
+    EXPECT_EQ(r->results[r->samples.size() - 1].report["state"], "A'");
+
+    // Again: every file was made with these parameters, so nothing is prepared or analysed.
+    Recorder again;
+    const auto r2 = study::run_study(o, stand_in(again));
+    ASSERT_TRUE(r2);
+    EXPECT_TRUE(again.log.empty()) << ::testing::PrintToString(again.log);
+    EXPECT_EQ(study::results_json(*r2)["states"], res["states"]);
+
+    // Another seed changes the parameters: every sample is prepared again.
+    o.seed = 5;
+    Recorder other;
+    ASSERT_TRUE(study::run_study(o, stand_in(other)));
+    EXPECT_EQ(other.count("start "), 6u);
+    EXPECT_EQ(other.count("analyse "), 6u);
+}
+
+TEST(Study, ExistingOnlyAndBadPlans) {
+    const fs::path dir = fresh_dir("existing");
+    study::StudyOptions o;
+    o.n = 108;
+    o.samples = 1;
+    o.states = {"A"};
+    o.out = dir.string();
+    Recorder rec;
+    ASSERT_TRUE(study::run_study(o, stand_in(rec)));
+    // Three samples asked for, one there: only that one, and nothing prepared.
+    o.samples = 3;
+    o.existing_only = true;
+    Recorder none;
+    const auto r = study::run_study(o, stand_in(none));
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->samples.size(), 1u);
+    EXPECT_TRUE(none.log.empty());
+
+    o.n = 100;
+    EXPECT_THROW(study::run_study(o, stand_in(none)), study::StudyError);
+    o.n = 108;
+    o.states = {"no-such-state"};
+    try {
+        study::run_study(o, stand_in(none));
+        FAIL() << "no error";
+    } catch (const study::StudyError& e) {
+        EXPECT_EQ(std::string(e.what()).rfind("--states: ", 0), 0u) << e.what();
+    }
+}
+
+TEST(Study, AFailedSourceFailsItsUsersAndNamesTheSample) {
+    const fs::path dir = fresh_dir("failure");
+    study::StudyOptions o;
+    o.n = 108;
+    o.samples = 1;
+    o.states = {"C"};
+    o.out = dir.string();
+    Recorder rec;
+    study::SampleWork w = stand_in(rec);
+    w.prepare = [&rec](const protocol::Recipe&, const protocol::RecipeParams&,
+                       const study::Sample& s, const std::string&, bool) -> Packing {
+        rec.add("start " + s.label);
+        throw std::runtime_error("it blew up");
+    };
+    try {
+        study::run_study(o, w);
+        FAIL() << "no error";
+    } catch (const std::runtime_error& e) {
+        EXPECT_EQ(std::string(e.what()), "paper: A s1: it blew up");
+    }
+    EXPECT_EQ(rec.log, (std::vector<std::string>{"start A s1"})); // C never started
+}
