@@ -5,6 +5,7 @@
 #include "geometry/lattice.hpp"
 #include "io/formats.hpp"
 #include "io/formats_picture.hpp"
+#include "io/shipped_files.hpp"
 #include "io/text_file.hpp"
 #include "protocol/recipe.hpp"
 
@@ -373,6 +374,35 @@ TEST(TextReader, CountsLinesParsesExactlyAndNamesFileLineAndField) {
         EXPECT_EQ(*io::to_double(fmt::format("{}", x)), x);
     }
     EXPECT_EQ(io::strip_comment("Atoms # sphere"), "Atoms ");
+}
+
+// One lookup for the scripts and data granpack ships (plot.py for `plot`, paper_report.py and
+// paper_targets.json for `paper`): the variable named first, then the installed copy, then the
+// source tree of this build; a miss names every place looked at and the variable.
+TEST(ShippedFiles, EnvironmentThenInstallThenSourceTree) {
+    const fs::path source = fs::path(GRANPACK_SOURCE_DIR);
+    for (const char* f : {"scripts/plot.py", "scripts/paper_report.py", "data/paper_targets.json"})
+        EXPECT_TRUE(fs::equivalent(io::shipped_file(f), source / f)) << f;
+    const std::string mine = tmp("my_plot.py");
+    std::ofstream(mine) << "# stand-in\n";
+    ::setenv("GRANPACK_TEST_SCRIPT", mine.c_str(), 1);
+    EXPECT_EQ(io::shipped_file("scripts/plot.py", "GRANPACK_TEST_SCRIPT"), fs::path(mine));
+    ::setenv("GRANPACK_TEST_SCRIPT", tmp("absent.py").c_str(), 1);
+    EXPECT_TRUE(fs::equivalent(io::shipped_file("scripts/plot.py", "GRANPACK_TEST_SCRIPT"),
+                               source / "scripts/plot.py"));
+    try {
+        io::shipped_file("scripts/no_such_script.py", "GRANPACK_TEST_SCRIPT");
+        FAIL() << "no error";
+    } catch (const io::FileError& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find(tmp("absent.py")), std::string::npos) << what;
+        EXPECT_NE(what.find((source / "scripts/no_such_script.py").string()), std::string::npos)
+            << what;
+        EXPECT_NE(what.find("set GRANPACK_TEST_SCRIPT"), std::string::npos) << what;
+    }
+    ::unsetenv("GRANPACK_TEST_SCRIPT");
+    EXPECT_EQ(io::python_interpreter("/opt/py"), "/opt/py");
+    EXPECT_EQ(io::run_program({"sh", "-c", "exit 3"}), 3);
 }
 
 // Debian's /usr/bin/lmp reads our data file: same atoms and the same box. It then writes its
