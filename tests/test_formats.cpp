@@ -5,6 +5,8 @@
 #include "geometry/lattice.hpp"
 #include "io/formats.hpp"
 #include "io/formats_picture.hpp"
+#include "io/shipped_files.hpp"
+#include "io/text_file.hpp"
 #include "protocol/recipe.hpp"
 
 #include <gtest/gtest.h>
@@ -182,7 +184,7 @@ TEST(Formats, TextRoundTripsAreExact) {
     }
 }
 
-TEST(Formats, DumpRoundTripThroughTheAnalysisReader) {
+TEST(Formats, DumpRoundTripIsExactToAFewUlps) {
     const Packing& p = equilibrated();
     const std::string path = tmp("rt.dump");
     io::write_lammps_dump(path, p);
@@ -326,6 +328,81 @@ TEST(Formats, MalformedFilesNameTheLine) {
     } catch (const io::FileError& e) {
         EXPECT_NE(std::string(e.what()).find("no such file"), std::string::npos);
     }
+}
+
+// The one text reader of the data, dump and xyz readers: lines counted with CRLF ends and
+// blank lines, numbers read exactly (shortest decimal forms round-trip), every error naming
+// file, line and field.
+TEST(TextReader, CountsLinesParsesExactlyAndNamesFileLineAndField) {
+    const std::string path = tmp("reader.txt");
+    std::ofstream(path, std::ios::binary) << "first line\r\n\n0.1 +2.5e-3 7 inf\r\n-12 1.5x\n";
+    io::TextReader rd(path);
+    std::string line;
+    ASSERT_TRUE(rd.next(line));
+    EXPECT_EQ(line, "first line"); // '\r' dropped
+    ASSERT_TRUE(rd.next(line));
+    EXPECT_TRUE(io::blank(line));
+    const auto t = io::split(rd.need("numbers"));
+    ASSERT_EQ(t.size(), 4u);
+    EXPECT_EQ(rd.line_number(), 3);
+    EXPECT_EQ(rd.number(t[0], "x"), 0.1);
+    EXPECT_EQ(rd.number(t[1], "x"), 2.5e-3);
+    EXPECT_EQ(rd.integer(t[2], "count"), 7);
+    auto error = [&](auto&& f) -> std::string {
+        try {
+            f();
+        } catch (const io::FileError& e) {
+            return e.what();
+        }
+        return "no error";
+    };
+    EXPECT_EQ(error([&] { rd.number(t[3], "radius"); }), path + ":3: radius 'inf' is not finite");
+    EXPECT_EQ(error([&] { rd.integer(t[0], "atom id"); }),
+              path + ":3: atom id '0.1' is not an integer");
+    const auto u = io::split(rd.need("more"));
+    EXPECT_EQ(rd.integer(u[0], "id"), -12);
+    EXPECT_EQ(error([&] { rd.number(u[1], "vx"); }), path + ":4: vx '1.5x' is not a number");
+    EXPECT_EQ(error([&] { rd.need("an atom line"); }),
+              path + ":4: unexpected end of file, expected an atom line");
+    EXPECT_EQ(error([&] { io::TextReader missing(tmp("missing.txt")); }),
+              tmp("missing.txt") + ": no such file");
+    // What fmt writes as the shortest form reads back to the same bits.
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u01(-1e3, 1e3);
+    for (int k = 0; k < 1000; ++k) {
+        const double x = u01(rng);
+        EXPECT_EQ(*io::to_double(fmt::format("{}", x)), x);
+    }
+    EXPECT_EQ(io::strip_comment("Atoms # sphere"), "Atoms ");
+}
+
+// One lookup for the scripts and data granpack ships (plot.py for `plot`, paper_report.py and
+// paper_targets.json for `paper`): the variable named first, then the installed copy, then the
+// source tree of this build; a miss names every place looked at and the variable.
+TEST(ShippedFiles, EnvironmentThenInstallThenSourceTree) {
+    const fs::path source = fs::path(GRANPACK_SOURCE_DIR);
+    for (const char* f : {"scripts/plot.py", "scripts/paper_report.py", "data/paper_targets.json"})
+        EXPECT_TRUE(fs::equivalent(io::shipped_file(f), source / f)) << f;
+    const std::string mine = tmp("my_plot.py");
+    std::ofstream(mine) << "# stand-in\n";
+    ::setenv("GRANPACK_TEST_SCRIPT", mine.c_str(), 1);
+    EXPECT_EQ(io::shipped_file("scripts/plot.py", "GRANPACK_TEST_SCRIPT"), fs::path(mine));
+    ::setenv("GRANPACK_TEST_SCRIPT", tmp("absent.py").c_str(), 1);
+    EXPECT_TRUE(fs::equivalent(io::shipped_file("scripts/plot.py", "GRANPACK_TEST_SCRIPT"),
+                               source / "scripts/plot.py"));
+    try {
+        io::shipped_file("scripts/no_such_script.py", "GRANPACK_TEST_SCRIPT");
+        FAIL() << "no error";
+    } catch (const io::FileError& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find(tmp("absent.py")), std::string::npos) << what;
+        EXPECT_NE(what.find((source / "scripts/no_such_script.py").string()), std::string::npos)
+            << what;
+        EXPECT_NE(what.find("set GRANPACK_TEST_SCRIPT"), std::string::npos) << what;
+    }
+    ::unsetenv("GRANPACK_TEST_SCRIPT");
+    EXPECT_EQ(io::python_interpreter("/opt/py"), "/opt/py");
+    EXPECT_EQ(io::run_program({"sh", "-c", "exit 3"}), 3);
 }
 
 // Debian's /usr/bin/lmp reads our data file: same atoms and the same box. It then writes its
