@@ -2,10 +2,10 @@
 // with random displacements of 0.15 a (liquid-like bond order, ~6 overlapping neighbours),
 // Hertz forces on the overlaps. Target: analyze() under 2 s on one core.
 #include "analysis/bond_order.hpp"
-#include "analysis/pairs.hpp"
 #include "analysis/report.hpp"
 #include "contact/hertz_mindlin.hpp"
 #include "geometry/lattice.hpp"
+#include "geometry/pair_search.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -25,7 +25,7 @@ const Packing& disordered_4000() {
         q.material.mu = 0.3;
         const contact::Law law = contact::Law::from(q.material);
         std::uniform_real_distribution<double> u(-1.0, 1.0);
-        for (const auto& pr : analysis::pairs_within(q, 1.0)) {
+        for (const auto& pr : pairs_within(q, 1.0)) {
             ContactState c;
             c.i = pr.i;
             c.j = pr.j;
@@ -52,7 +52,7 @@ BENCHMARK(BM_AnalyzeWhole4000)->Unit(benchmark::kMillisecond);
 void BM_GlobalQ6_4000(benchmark::State& state) {
     const Packing& p = disordered_4000();
     for (auto _ : state)
-        benchmark::DoNotOptimize(analysis::global_Q6(p, 1.4));
+        benchmark::DoNotOptimize(global_bond_order(p, 6, 1.4));
 }
 BENCHMARK(BM_GlobalQ6_4000)->Unit(benchmark::kMillisecond);
 

@@ -1,9 +1,9 @@
 // Tests of the edmd/ layer (SPEC section 5): exact collisions, conservation, LS growth and
 // jamming, melting, hand-over helpers. Calls edmd/ and geometry/.
 #include "edmd/event_driven.hpp"
-#include "edmd/order.hpp"
 #include "edmd/stages.hpp"
 #include "geometry/lattice.hpp"
+#include "geometry/steinhardt.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,7 @@
 // Tests of rigidity/: counts k and h of frameworks with known answers, FCC crystals, and
 // SuiteSparseQR ranks against a dense SVD on small random packings (SPEC section 7).
 #include "contact/hertz_mindlin.hpp"
+#include "contact/overlaps.hpp"
 #include "rigidity/networks.hpp"
 #include "rigidity/rigidity.hpp"
 
@@ -47,7 +48,7 @@ Packing relaxed_random_packing(int n, double phi, double mu, std::uint64_t seed)
         }
         if (gmax < 1e-12) break; // balanced: a local minimum of the overlap energy
     }
-    assign_contacts_from_overlaps(p);
+    contact::contacts_from_overlaps(p);
     if (mu > 0.0) // some tangential forces, only used by the stiffness
         for (auto& c : p.contacts) {
             Vec3 t1, t2;
@@ -96,7 +97,7 @@ Packing fixed_neighbours(double mu, const std::vector<Vec3>& directions) {
     }
     p.v.assign(p.r.size(), Vec3::Zero());
     p.omega.assign(p.r.size(), Vec3::Zero());
-    assign_contacts_from_overlaps(p);
+    contact::contacts_from_overlaps(p);
     return p;
 }
 

@@ -1,7 +1,5 @@
 #include "analysis/bond_order.hpp"
 
-#include "analysis/pairs.hpp"
-
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
@@ -11,69 +9,12 @@ namespace granpack::analysis {
 namespace {
 using cplx = std::complex<double>;
 
-/// sum over m = -l..l of |q_lm|^2 from the m >= 0 half (|q_l,-m| = |q_lm|).
-template <std::size_t M>
-double norm2_full(const std::array<cplx, M>& q) {
-    double s = std::norm(q[0]);
-    for (std::size_t m = 1; m < M; ++m)
-        s += 2.0 * std::norm(q[m]);
-    return s;
-}
-
-/// sum over m = -l..l of a_m conj(b_m); real because a_-m conj(b_-m) = conj(a_m conj(b_m)).
-template <std::size_t M>
-double dot_full(const std::array<cplx, M>& a, const std::array<cplx, M>& b) {
-    double s = (a[0] * std::conj(b[0])).real();
-    for (std::size_t m = 1; m < M; ++m)
-        s += 2.0 * (a[m] * std::conj(b[m])).real();
-    return s;
-}
-
-template <std::size_t M>
-double steinhardt(const std::array<cplx, M>& q) {
-    const int l = static_cast<int>(M) - 1;
-    return std::sqrt(4.0 * M_PI / (2.0 * l + 1.0) * norm2_full(q));
-}
-
 int find_root(std::vector<int>& parent, int i) {
     while (parent[i] != i)
         i = parent[i] = parent[parent[i]];
     return i;
 }
 } // namespace
-
-void spherical_harmonics(int l, const Vec3& n, cplx* Y) {
-    if (l < 0 || l > 12) throw std::invalid_argument("spherical_harmonics: need 0 <= l <= 12");
-    const double z = n.z();
-    const cplx sxy(n.x(), n.y()); // sin(theta) e^{i phi}
-    cplx power(1.0, 0.0);         // sin^m(theta) e^{i m phi}
-    double pmm = 1.0;             // P_m^m / sin^m(theta) = (-1)^m (2m-1)!!
-    double fact_ratio = 1.0;      // (l-m)!/(l+m)! built up below
-    for (int m = 0; m <= l; ++m) {
-        if (m > 0) {
-            pmm *= -(2.0 * m - 1.0);
-            power *= sxy;
-        }
-        // Recursion in l at fixed m for P_l^m / sin^m(theta).
-        double p_lm2 = 0.0, p_lm1 = pmm;
-        double p = pmm;
-        if (l > m) {
-            p_lm2 = pmm;
-            p_lm1 = z * (2.0 * m + 1.0) * pmm;
-            p = p_lm1;
-            for (int k = m + 2; k <= l; ++k) {
-                p = ((2.0 * k - 1.0) * z * p_lm1 - (k + m - 1.0) * p_lm2) / (k - m);
-                p_lm2 = p_lm1;
-                p_lm1 = p;
-            }
-        }
-        fact_ratio = 1.0;
-        for (int k = l - m + 1; k <= l + m; ++k)
-            fact_ratio /= k;
-        const double K = std::sqrt((2.0 * l + 1.0) / (4.0 * M_PI) * fact_ratio);
-        Y[m] = K * p * power;
-    }
-}
 
 std::vector<OrderReference> builtin_order_references(double dc) {
     std::vector<OrderReference> refs{{"fcc", 0.191, 0.574}, {"hcp", 0.097, 0.485}};
@@ -100,8 +41,6 @@ BondOrder bond_order(const Packing& p, const BondOrderOptions& opt) {
     b.bonds.assign(b.n, 0);
     std::vector<std::array<cplx, 5>> q4(b.n, std::array<cplx, 5>{});
     std::vector<std::array<cplx, 7>> q6(b.n, std::array<cplx, 7>{});
-    std::array<cplx, 5> g4{};
-    std::array<cplx, 7> g6{};
     cplx y4[5], y6[7];
     for (const auto& pr : pairs) {
         // l even: Y_lm(-n) = Y_lm(n), so the bond counts the same for both ends.
@@ -111,24 +50,16 @@ BondOrder bond_order(const Packing& p, const BondOrderOptions& opt) {
         for (int m = 0; m < 5; ++m) {
             q4[pr.i][m] += y4[m];
             q4[pr.j][m] += y4[m];
-            g4[m] += y4[m];
         }
         for (int m = 0; m < 7; ++m) {
             q6[pr.i][m] += y6[m];
             q6[pr.j][m] += y6[m];
-            g6[m] += y6[m];
         }
         ++b.bonds[pr.i];
         ++b.bonds[pr.j];
     }
-    if (b.n_bonds > 0) {
-        for (auto& c : g4)
-            c /= static_cast<double>(b.n_bonds);
-        for (auto& c : g6)
-            c /= static_cast<double>(b.n_bonds);
-        b.Q4_global = steinhardt(g4);
-        b.Q6_global = steinhardt(g6);
-    }
+    b.Q4_global = global_bond_order(pairs, 4);
+    b.Q6_global = global_bond_order(pairs, 6);
     b.Q4.assign(b.n, 0.0);
     b.Q6.assign(b.n, 0.0);
     b.qbar6.assign(b.n, std::array<cplx, 7>{});
@@ -222,21 +153,6 @@ BondOrder bond_order(const Packing& p, double dc) {
     BondOrderOptions opt;
     opt.dc = dc;
     return bond_order(p, opt);
-}
-
-double global_Q6(const Packing& p, double dc) {
-    const auto pairs = pairs_within(p, dc);
-    if (pairs.empty()) return 0.0;
-    std::array<cplx, 7> g{};
-    cplx y[7];
-    for (const auto& pr : pairs) {
-        spherical_harmonics(6, pr.d / pr.r, y);
-        for (int m = 0; m < 7; ++m)
-            g[m] += y[m];
-    }
-    for (auto& c : g)
-        c /= static_cast<double>(pairs.size());
-    return steinhardt(g);
 }
 
 } // namespace granpack::analysis

@@ -1,7 +1,8 @@
 #pragma once
 // analysis/ owns every statistic of an equilibrated packing (SPEC section 7). It reads a
-// Packing and returns numbers; it may call geometry/, contact/ and (treatment II) md/.
+// Packing and returns numbers; it may call geometry/ and contact/.
 #include "geometry/packing.hpp"
+#include "geometry/steinhardt.hpp"
 
 #include <array>
 #include <complex>
@@ -9,12 +10,6 @@
 #include <vector>
 
 namespace granpack::analysis {
-
-/// Spherical harmonics Y_lm(n) for m = 0 .. l of the unit vector n (Condon-Shortley phase,
-/// orthonormal on the sphere), written into Y[0 .. l]. Y_l,-m = (-1)^m conj(Y_lm) gives the
-/// rest. Built from the associated Legendre recursion with the sin^m(theta) factor carried
-/// as (n_x + i n_y)^m, so no trigonometric call and no division by sin(theta). 0 <= l <= 12.
-void spherical_harmonics(int l, const Vec3& n, std::complex<double>* Y);
 
 /// A reference point of the (Q4_loc, Q6_loc) plane used to classify spheres (SPEC section 7).
 struct OrderReference {
@@ -71,10 +66,5 @@ struct BondOrder {
 BondOrder bond_order(const Packing& p, const BondOrderOptions& opt);
 /// Same with default options at cut-off dc (a).
 BondOrder bond_order(const Packing& p, double dc);
-
-/// Global Q6 only (mean of Y_6m over all bonds with centre distance < dc, a): cheap enough to
-/// monitor a melt. A perfect fcc crystal with dc between 1 and sqrt(2) nearest-neighbour
-/// distances gives 0.574524; an isotropic liquid gives O(1/sqrt(bonds)).
-double global_Q6(const Packing& p, double dc);
 
 } // namespace granpack::analysis

@@ -1,7 +1,7 @@
 #include "analysis/lammps_dump.hpp"
 
-#include "analysis/pairs.hpp"
 #include "contact/hertz_mindlin.hpp"
+#include "contact/overlaps.hpp"
 
 #include <algorithm>
 #include <fstream>
@@ -194,7 +194,7 @@ ImportedPacking read_lammps_dump(const std::string& path, const LammpsImportOpti
     p.recipe =
         "imported from LAMMPS dump " + path + " (timestep " + std::to_string(chosen.timestep) + ")";
 
-    contacts_from_overlaps(p);
+    contact::contacts_from_overlaps(p);
     return out;
 }
 

@@ -1,6 +1,6 @@
 #include "analysis/structure.hpp"
 
-#include "analysis/pairs.hpp"
+#include "geometry/pair_search.hpp"
 
 #include <Eigen/Dense>
 

@@ -2,7 +2,7 @@
 // It may call geometry/ only.
 #include "edmd/event_driven.hpp"
 
-#include "edmd/pairs_within.hpp"
+#include "geometry/pair_search.hpp"
 
 #include <algorithm>
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(GRANPACK_EDMD_NO_SIMD)
@@ -123,7 +123,7 @@ const bool kHasAvx2 = __builtin_cpu_supports("avx2");
 double max_relative_overlap(const Packing& p) {
     double worst = -kInf;
     const double rc = 2.0 * p.max_radius();
-    detail::for_each_pair_within(p, rc, [&](int i, int j, const Vec3& rij) {
+    for_each_pair_within(p.cell, p.r, rc, [&](int i, int j, const Vec3& rij) {
         const double s = p.R[i] + p.R[j];
         worst = std::max(worst, (s - rij.norm()) / s);
     });

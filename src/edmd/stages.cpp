@@ -3,8 +3,8 @@
 #include "edmd/stages.hpp"
 
 #include "edmd/event_driven.hpp"
-#include "edmd/order.hpp"
 #include "geometry/lattice.hpp"
+#include "geometry/steinhardt.hpp"
 
 #include <algorithm>
 #include <chrono>

@@ -5,8 +5,8 @@
 #include "analysis/backbone.hpp"
 #include "analysis/bond_order.hpp"
 #include "analysis/lammps_dump.hpp"
-#include "analysis/pairs.hpp"
 #include "contact/hertz_mindlin.hpp"
+#include "contact/overlaps.hpp"
 #include "granpack/version.hpp"
 
 #include <fmt/format.h>
@@ -269,7 +269,7 @@ void rebuild_contacts(Packing& p, const std::string& path) {
     p.contacts.clear();
     if (p.r.empty()) return;
     try {
-        analysis::contacts_from_overlaps(p);
+        contact::contacts_from_overlaps(p);
     } catch (const std::invalid_argument& e) {
         throw FileError(path + ": cannot find the contacts: " + e.what());
     }

@@ -1,58 +1,12 @@
 #include "neighbor/verlet.hpp"
 
+#include "geometry/pair_search.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 
 namespace granpack {
-
-namespace {
-
-/// Candidate pairs (i < j) within `cutoff` of each other by cell lists, or by all pairs when
-/// the cell is too small for a 3x3x3 stencil.
-template <class F>
-void for_each_candidate(const Cell& cell, const std::vector<Vec3>& r, double cutoff, F&& f) {
-    const int n = static_cast<int>(r.size());
-    int nc[3];
-    for (int a = 0; a < 3; ++a)
-        nc[a] = std::max(1, static_cast<int>(cell.L[a] / cutoff));
-    if (nc[0] < 3 || nc[1] < 3 || nc[2] < 3) {
-        for (int i = 0; i < n; ++i)
-            for (int j = i + 1; j < n; ++j)
-                f(i, j);
-        return;
-    }
-    const int ncell = nc[0] * nc[1] * nc[2];
-    std::vector<int> head(ncell, -1), next(n, -1), cell_of(n);
-    for (int i = n - 1; i >= 0; --i) {
-        const Vec3 s = cell.to_scaled(r[i]);
-        int c[3];
-        for (int a = 0; a < 3; ++a)
-            c[a] = std::min(nc[a] - 1, static_cast<int>(s[a] * nc[a]));
-        const int id = (c[0] * nc[1] + c[1]) * nc[2] + c[2];
-        cell_of[i] = id;
-        next[i] = head[id];
-        head[id] = i;
-    }
-    for (int cx = 0; cx < nc[0]; ++cx)
-        for (int cy = 0; cy < nc[1]; ++cy)
-            for (int cz = 0; cz < nc[2]; ++cz) {
-                const int id = (cx * nc[1] + cy) * nc[2] + cz;
-                for (int dx = -1; dx <= 1; ++dx)
-                    for (int dy = -1; dy <= 1; ++dy)
-                        for (int dz = -1; dz <= 1; ++dz) {
-                            const int ox = (cx + dx + nc[0]) % nc[0];
-                            const int oy = (cy + dy + nc[1]) % nc[1];
-                            const int oz = (cz + dz + nc[2]) % nc[2];
-                            const int other = (ox * nc[1] + oy) * nc[2] + oz;
-                            for (int i = head[id]; i >= 0; i = next[i])
-                                for (int j = head[other]; j >= 0; j = next[j])
-                                    if (i < j) f(i, j);
-                        }
-            }
-}
-
-} // namespace
 
 void VerletList::build(const Cell& cell, const std::vector<Vec3>& r, const std::vector<double>& R,
                        double skin) {
@@ -64,10 +18,11 @@ void VerletList::build(const Cell& cell, const std::vector<Vec3>& r, const std::
     skin_ = skin;
     const double cutoff = max_contact_ + skin;
 
+    // The pair search's order is that of its bins; each row is sorted below.
     std::vector<std::vector<int>> rows(n);
-    for_each_candidate(cell, r, cutoff, [&](int i, int j) {
+    for_each_pair_within(cell, r, cutoff, [&](int i, int j, const Vec3& d) {
         const double c = R[i] + R[j] + skin;
-        if (cell.branch(r[i], r[j]).squaredNorm() < c * c) rows[i].push_back(j);
+        if (d.squaredNorm() < c * c) rows[i].push_back(j);
     });
 
     std::vector<int> new_start(n + 1, 0);

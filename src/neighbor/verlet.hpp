@@ -15,8 +15,9 @@ namespace granpack {
 /// for bit.
 class VerletList {
   public:
-    /// Build from scratch, keeping the history of pairs that were already listed, and of the
-    /// contacts passed in `seed_contacts` (used once, when a packing is loaded).
+    /// Build from scratch by the periodic pair search (geometry/pair_search.hpp), keeping the
+    /// history of the pairs that were already listed. A packing's stored contact histories
+    /// are loaded once, after the first build, by seed_history.
     void build(const Cell& cell, const std::vector<Vec3>& r, const std::vector<double>& R,
                double skin);
     /// Load contact histories (T, n, h, N) from a packing's contact list.

@@ -2,9 +2,8 @@
 // mechanisms, stiffness and stability. It may call geometry/, contact/ and analysis/backbone.
 #include "rigidity/networks.hpp"
 
-#include "analysis/pairs.hpp"
-
 #include "contact/hertz_mindlin.hpp"
+#include "contact/overlaps.hpp"
 #include "rigidity/framework.hpp"
 
 #include <algorithm>
@@ -13,10 +12,6 @@
 #include <string>
 
 namespace granpack::rigidity {
-
-void assign_contacts_from_overlaps(Packing& p) {
-    analysis::contacts_from_overlaps(p);
-}
 
 Packing fcc_network(int k, double overlap, double jitter, double keep_fraction, double mu,
                     double kappa, std::uint64_t seed) {
@@ -39,7 +34,7 @@ Packing fcc_network(int k, double overlap, double jitter, double keep_fraction, 
     p.R.assign(n, 0.5);
     p.v.assign(n, Vec3::Zero());
     p.omega.assign(n, Vec3::Zero());
-    assign_contacts_from_overlaps(p);
+    contact::contacts_from_overlaps(p);
     std::uniform_real_distribution<double> u01(0.0, 1.0);
     std::vector<ContactState> kept;
     for (auto& c : p.contacts) {

@@ -10,15 +10,12 @@
 
 namespace granpack::rigidity {
 
-/// Replace p.contacts by every overlapping pair (nearest image), with the Hertz force of its
-/// deflection N = (4/3) E* sqrt(R*) h^(3/2), h stored, T = 0. O(n^2): meant for n <= 10^4.
-void assign_contacts_from_overlaps(Packing& p);
-
 /// FCC crystal of n = 4 k^3 spheres of diameter 1 in a cubic periodic cell whose nearest
 /// neighbours overlap by `overlap` (a), each centre displaced uniformly in [-jitter, jitter]^3
 /// (jitter < overlap / 2 keeps all 12 neighbour contacts), then each contact kept with
 /// probability keep_fraction (dilution towards a packing's coordination; 1 keeps all). Forces
-/// are Hertz from the deflections; with friction (mu > 0) every contact gets a random tangential
+/// are Hertz from the deflections (contact::contacts_from_overlaps: a periodic cell list, O(n)
+/// at fixed density); with friction (mu > 0) every contact gets a random tangential
 /// force of modulus below min(mu, 1) N / 2. Material: kappa, nu = 0.3, mu as given.
 Packing fcc_network(int k, double overlap, double jitter, double keep_fraction, double mu,
                     double kappa, std::uint64_t seed);
