@@ -2,5 +2,4 @@
 # g(r), z(h), LAMMPS import, the JSON report.
 granpack_add_test(test_analysis test_analysis_order.cpp test_analysis_network.cpp
                   test_analysis_structure.cpp test_analysis_lammps.cpp test_analysis_report.cpp
-                  test_analysis_treatment2.cpp
                   LIBS granpack_analysis)

@@ -33,10 +33,15 @@ double separating_speed_after(Packing p, bool no_new, double time) {
     o.stress_control = false;
     o.dt = 1e-3;
     o.skin = 0.3;
-    md::Engine e(p, o);
-    e.step(); // contacts that touch at the start now carry a history
-    e.no_new_contacts = no_new;
-    e.run(static_cast<long>(time / o.dt));
+    {
+        md::Engine first(p, o);
+        first.step(); // contacts that touch at the start now carry a history
+        first.sync_contacts();
+    }
+    md::Modes modes;
+    modes.no_new_contacts = no_new;
+    md::Engine e(p, o, modes); // seeded from p.contacts: the touching pair keeps its history
+    e.run(static_cast<long>(time / o.dt) - 1);
     return p.v[1].x() - p.v[0].x();
 }
 

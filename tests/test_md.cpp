@@ -2,11 +2,11 @@
 // checkpoint and resume.
 #include "analysis/backbone.hpp"
 #include "contact/hertz_mindlin.hpp"
+#include "contact/stress.hpp"
 #include "geometry/lattice.hpp"
 #include "io/packing_file.hpp"
 #include "md/engine.hpp"
 #include "md/equilibrium.hpp"
-#include "md/stress.hpp"
 #include "protocol/recipe.hpp"
 
 #include <gtest/gtest.h>
@@ -104,8 +104,8 @@ TEST(Stress, SimpleCubicLatticeWithKnownOverlap) {
     e.sync_contacts();
     const double N = p.material.Et() / 3.0 * std::pow(1.0 - b, 1.5);
     ASSERT_EQ(p.contacts.size(), 3 * n);
-    const md::Stress from_file = md::stress(p);
-    const md::Stress from_engine = e.last_stress();
+    const contact::Stress from_file = contact::stress(p);
+    const contact::Stress from_engine = e.last_stress();
     for (int a = 0; a < 3; ++a)
         for (int c = 0; c < 3; ++c) {
             const double expect = a == c ? N / (b * b) : 0.0;
@@ -114,7 +114,7 @@ TEST(Stress, SimpleCubicLatticeWithKnownOverlap) {
         }
     // Kinetic part: sum m v v / Omega.
     p.v[0] = Vec3(0.1, 0.2, 0.0);
-    const md::Stress kin = md::stress(p);
+    const contact::Stress kin = contact::stress(p);
     EXPECT_NEAR(kin.kinetic(0, 1), 0.02 / p.cell.volume(), 1e-15);
 }
 

@@ -1,6 +1,8 @@
-add_library(granpack_analysis STATIC backbone.cpp pairs.cpp bond_order.cpp coordination.cpp
+# analysis/ only reads packings: geometry/ for the pair search and bond orientation, contact/
+# for the contact law and the one stress routine (SPEC section 3). No md/: treatment II, which
+# runs dynamics, is protocol/treatment2 and hands its result to analyze().
+add_library(granpack_analysis STATIC backbone.cpp bond_order.cpp coordination.cpp
                                      forces.cpp structure.cpp motifs.cpp lammps_dump.cpp
                                      report.cpp treatment2.cpp)
-# md/ for its one stress routine (SPEC section 3) and, for treatment II, the dynamics.
-target_link_libraries(granpack_analysis PUBLIC granpack_geometry granpack_contact granpack_md
+target_link_libraries(granpack_analysis PUBLIC granpack_geometry granpack_contact
                                                nlohmann_json::nlohmann_json fmt::fmt)

@@ -1,6 +1,6 @@
 #pragma once
 // analysis/ owns every statistic of an equilibrated packing (SPEC section 7). It reads a
-// Packing and returns numbers; it may call geometry/, contact/ and (treatment II) md/.
+// Packing and returns numbers; it may call geometry/ and contact/.
 #include "analysis/backbone.hpp"
 
 #include <vector>

@@ -4,7 +4,7 @@
 #include "analysis/coordination.hpp"
 #include "analysis/motifs.hpp"
 #include "analysis/structure.hpp"
-#include "md/stress.hpp"
+#include "contact/stress.hpp"
 
 #include <fmt/format.h>
 
@@ -47,7 +47,7 @@ json class_json(const ContactClassForces& c, bool tangential_known) {
 
 } // namespace
 
-json analyze(const Packing& p, const Options& opt) {
+json analyze(const Packing& p, const Options& opt, const TreatmentII* t2) {
     json j;
     const int n = static_cast<int>(p.size());
     j["n"] = n;
@@ -59,7 +59,7 @@ json analyze(const Packing& p, const Options& opt) {
     j["pressure_target"] = p.pressure_target;
     j["recipe"] = p.recipe;
 
-    const md::Stress s = md::stress(p);
+    const contact::Stress s = contact::stress(p);
     j["pressure"] = s.pressure();
     const Eigen::Matrix3d st = s.total();
     j["stress"] = {{"xx", st(0, 0)},
@@ -107,20 +107,18 @@ json analyze(const Packing& p, const Options& opt) {
     std::vector<char> backbone(n);
     for (int i = 0; i < n; ++i)
         backbone[i] = !b.rattler[i];
-    TreatmentII t2;
-    if (opt.treatment_II) {
-        t2 = treatment_II(p, b, opt.treatment_II_options);
-        j["treatment_II"] = {{"push", t2.push},
-                             {"steps", t2.steps},
-                             {"all_rest", t2.all_rest},
-                             {"n_resting", t2.n_resting},
-                             {"N_rr", t2.N_rr},
-                             {"rattler_backbone_contacts", t2.rattler_backbone_contacts},
-                             {"z_II0", t2.z_II0},
-                             {"z_identity", t2.z_identity},
-                             {"identity_error", t2.z_II0 - t2.z_identity},
-                             {"x_i", t2.x_II},
-                             {"max_backbone_displacement", t2.max_backbone_displacement}};
+    if (t2) {
+        j["treatment_II"] = {{"push", t2->push},
+                             {"steps", t2->steps},
+                             {"all_rest", t2->all_rest},
+                             {"n_resting", t2->n_resting},
+                             {"N_rr", t2->N_rr},
+                             {"rattler_backbone_contacts", t2->rattler_backbone_contacts},
+                             {"z_II0", t2->z_II0},
+                             {"z_identity", t2->z_identity},
+                             {"identity_error", t2->z_II0 - t2->z_identity},
+                             {"x_i", t2->x_II},
+                             {"max_backbone_displacement", t2->max_backbone_displacement}};
     }
     struct Treatment {
         const char* name;
@@ -128,7 +126,7 @@ json analyze(const Packing& p, const Options& opt) {
         std::vector<char> include;
     };
     std::vector<Treatment> treatments{{"I", &p, {}}, {"III", &p, backbone}};
-    if (opt.treatment_II) treatments.push_back({"II", &t2.packing, {}});
+    if (t2) treatments.push_back({"II", &t2->packing, {}});
     for (const auto& [name, pk, include] : treatments) {
         const PairCorrelation g = pair_correlation(*pk, opt.gr_r_max, opt.gr_dr, include);
         const GapCoordination zh =

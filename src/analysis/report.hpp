@@ -1,6 +1,6 @@
 #pragma once
 // analysis/ owns every statistic of an equilibrated packing (SPEC section 7). It reads a
-// Packing and returns numbers; it may call geometry/, contact/ and (treatment II) md/.
+// Packing and returns numbers; it may call geometry/ and contact/.
 #include "analysis/bond_order.hpp"
 #include "analysis/forces.hpp"
 #include "analysis/treatment2.hpp"
@@ -30,14 +30,13 @@ struct Options {
     bool tangential_forces_known = true;
     bool curves = true;         ///< write P(f), g(r), z(h) arrays
     bool divalent_list = false; ///< write every divalent sphere
-    /// Run treatment II (MD on the rattlers; seconds to a minute at n = 4000) and add
-    /// "treatment_II" and the II entries of "pair_correlation" and "z_h".
-    bool treatment_II = false;
-    TreatmentIIOptions treatment_II_options;
 };
 
-/// The documented JSON report of one packing (docs/ANALYSIS.md lists every key).
-nlohmann::json analyze(const Packing& p, const Options& opt = {});
+/// The documented JSON report of one packing (docs/ANALYSIS.md lists every key). With `t2`,
+/// the outcome of treatment II on p (protocol::treatment_II: MD on the rattlers, seconds to a
+/// minute at n = 4000, run by the caller because analysis/ only reads packings), the report
+/// adds "treatment_II" and the II entries of "pair_correlation" and "z_h".
+nlohmann::json analyze(const Packing& p, const Options& opt = {}, const TreatmentII* t2 = nullptr);
 
 /// Reports of several packings: {"n_samples", "samples": [...], "mean": {...}, "std": {...}}.
 nlohmann::json analyze(const std::vector<Packing>& packings, const Options& opt = {});

@@ -1,28 +1,15 @@
 #pragma once
 // analysis/ owns every statistic of an equilibrated packing (SPEC section 7). It reads a
-// Packing and returns numbers; it may call geometry/, contact/ and (treatment II) md/.
+// Packing and returns numbers; it may call geometry/ and contact/.
 #include "analysis/backbone.hpp"
 
-#include <cstdint>
 #include <vector>
 
 namespace granpack::analysis {
 
-/// Treatment II of the rattlers (SPEC section 7): the backbone is frozen, every rattler is
-/// pushed at once by a small constant force of random isotropic direction, and frictionless
-/// damped soft-sphere dynamics (md::Engine, fixed cell) runs until each rattler rests on 3
-/// (or more) contacts with the backbone or with rattlers already at rest; a resting rattler
-/// is frozen in turn, so it supports the others as the paper's "earlier-fixed rattlers" do.
-struct TreatmentIIOptions {
-    double force = 1e-2;         ///< |push| on each rattler, in units of <N> (P a^2 if <N> = 0)
-    std::uint64_t seed = 1;      ///< directions of the pushes
-    long max_steps = 400000;     ///< give up after this many MD steps
-    int check_every = 50;        ///< steps between rest checks
-    double rest_force = 1e-2;    ///< at rest: |net force| below rest_force * push
-    double rest_velocity = 1e-3; ///< ... and |v| below rest_velocity sqrt(push a / m)
-    int min_contacts = 3;        ///< contacts a resting rattler needs
-};
-
+/// The outcome of treatment II of the rattlers (SPEC section 7), an input of analyze(): the
+/// dynamics that moves the rattlers onto the backbone runs in protocol::treatment_II; what
+/// it leaves is counted here (count_treatment_II), so analysis/ only reads packings.
 struct TreatmentII {
     Packing packing;           ///< the packing after treatment II (frictionless copy)
     std::vector<char> rattler; ///< treatment I rattlers (those that were moved)
@@ -43,6 +30,10 @@ struct TreatmentII {
     bool all_rest = false;
 };
 
-TreatmentII treatment_II(const Packing& p, const Backbone& b, const TreatmentIIOptions& opt = {});
+/// Fill the counts of `t` (contacts, N_rr, rattler_backbone_contacts, z_II0, z_identity, x_II,
+/// max_backbone_displacement) from the treated packing t.packing, the untreated packing p and
+/// its treatment I backbone b: the backbone's contacts are those of p, the rattlers' those of
+/// t.packing.
+void count_treatment_II(const Packing& p, const Backbone& b, TreatmentII& t);
 
 } // namespace granpack::analysis

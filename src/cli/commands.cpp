@@ -12,6 +12,7 @@
 #include "md/equilibrium.hpp"
 #include "protocol/divalent_test.hpp"
 #include "protocol/recipe.hpp"
+#include "protocol/treatment2.hpp"
 #include "rigidity/rigidity.hpp"
 
 #include <fmt/core.h>
@@ -220,9 +221,10 @@ int run_analyze() {
     opt.fit_h_max = a.fit_hmax;
     opt.curves = a.curves;
     opt.divalent_list = a.divalent_list;
+    bool treatment_II = false;
     for (const auto& t : a.treatments) {
         if (t == "II")
-            opt.treatment_II = true;
+            treatment_II = true;
         else if (t != "I" && t != "III")
             throw UsageError("--treatment: '" + t + "' is not one of I, II, III");
     }
@@ -251,7 +253,9 @@ int run_analyze() {
         }
         analysis::Options o = opt;
         o.tangential_forces_known = tangential_known;
-        nlohmann::json r = analysis::analyze(p, o);
+        std::optional<analysis::TreatmentII> t2;
+        if (treatment_II) t2 = protocol::treatment_II(p, o); // dynamics: protocol/, not analysis/
+        nlohmann::json r = analysis::analyze(p, o, t2 ? &*t2 : nullptr);
         r["file"] = f;
         r["equilibrium"] = equilibrium_json(p);
         if (a.rigidity) r.update(rigidity::rigidity_json(p));

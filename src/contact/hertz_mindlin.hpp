@@ -1,6 +1,7 @@
 #pragma once
 // contact/ owns the contact law of SPEC section 2 (Hertz, normal viscosity, Mindlin tangential
-// spring with Walton rescaling, Coulomb, transport with the contact). It calls only geometry/.
+// spring with Walton rescaling, Coulomb, transport with the contact), the contacts a packing's
+// overlaps imply and the stress of its contact forces. It calls only geometry/.
 // The force loop in md/engine.cpp is its one caller in the dynamics; tests call it directly.
 #include "geometry/packing.hpp"
 

@@ -1,2 +1,2 @@
-add_library(granpack_md STATIC engine.cpp stress.cpp equilibrium.cpp)
+add_library(granpack_md STATIC engine.cpp equilibrium.cpp)
 target_link_libraries(granpack_md PUBLIC granpack_neighbor granpack_contact OpenMP::OpenMP_CXX)

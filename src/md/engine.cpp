@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 namespace granpack::md {
 
@@ -21,10 +22,14 @@ double time_step(const Packing& p, double factor) {
     return factor * std::sqrt(mmin / kn);
 }
 
-Engine::Engine(Packing& p, const Options& o) : p_(p), opt_(o) {
+Engine::Engine(Packing& p, const Options& o, Modes modes)
+    : p_(p), opt_(o), modes_(std::move(modes)) {
     const std::size_t n = p.size();
     if (p.v.size() != n || p.omega.size() != n || p.R.size() != n)
         throw std::invalid_argument("Engine: packing arrays have inconsistent sizes");
+    if ((!modes_.frozen.empty() && modes_.frozen.size() != n) ||
+        (!modes_.external_force.empty() && modes_.external_force.size() != n))
+        throw std::invalid_argument("Engine: frozen and external_force need one entry per sphere");
     law_ = contact::Law::from(p.material);
     dt_ = o.dt > 0.0 ? o.dt : time_step(p, o.dt_factor);
     double mass = 0.0;
@@ -49,6 +54,11 @@ Engine::Engine(Packing& p, const Options& o) : p_(p), opt_(o) {
     list_.build(p.cell, p.r, p.R, o.skin);
     list_.seed_history(p.contacts);
     after_build();
+}
+
+void Engine::freeze(std::size_t i) {
+    if (modes_.frozen.empty()) modes_.frozen.assign(p_.size(), 0);
+    modes_.frozen.at(i) = 1;
 }
 
 void Engine::after_build() {
@@ -98,8 +108,8 @@ void Engine::find_touching(int i0, int i1, Touching& buf) {
     const bool store = opt_.threads > 1;
     // Pairs of two frozen spheres move nothing: they are not evaluated, and their histories
     // are kept as they were (their geometry cannot change).
-    const char* fz = frozen.empty() ? nullptr : frozen.data();
-    const bool allow_new = !no_new_contacts;
+    const char* fz = modes_.frozen.empty() ? nullptr : modes_.frozen.data();
+    const bool allow_new = !modes_.no_new_contacts;
     int m = 0;
     for (int i = i0; i < i1; ++i) {
         const Vec3 ri = r[i];
@@ -235,6 +245,8 @@ void Engine::compute_forces() {
 void Engine::step() {
     const std::size_t n = p_.size();
     Cell& cell = p_.cell;
+    const std::vector<char>& frozen = modes_.frozen;
+    const std::vector<Vec3>& external_force = modes_.external_force;
     const bool has_frozen = !frozen.empty();
     const bool has_external = !external_force.empty();
 
@@ -284,7 +296,7 @@ void Engine::step() {
         mvv.noalias() += m * vmid * vmid.transpose();
     }
     const double volume = cell.volume();
-    stress_ = make_stress(mvv, virial_, volume);
+    stress_ = contact::make_stress(mvv, virial_, volume);
     if (opt_.stress_control) {
         const Eigen::Matrix3d sigma = stress_.total();
         for (int a = 0; a < 3; ++a) {

@@ -1,15 +1,18 @@
 #pragma once
 // md/ owns soft-sphere molecular dynamics: the force loop, the integrator, the stress-controlled
-// cell, the stress and the equilibrium criteria. It may call geometry/, contact/, neighbor/.
+// cell and the equilibrium criteria. It may call geometry/, contact/, neighbor/.
 #include "contact/hertz_mindlin.hpp"
+#include "contact/stress.hpp"
 #include "geometry/packing.hpp"
-#include "md/stress.hpp"
 #include "neighbor/verlet.hpp"
 
 #include <limits>
 #include <vector>
 
 namespace granpack::md {
+
+/// The engine reports its stress through the one stress routine of contact/.
+using contact::Stress;
 
 /// How the dynamics runs. Reduced units: a = m = P = 1, tau = sqrt(m/(a P)).
 struct Options {
@@ -20,6 +23,21 @@ struct Options {
     double I_max = std::numeric_limits<double>::infinity(); ///< cap on |L_a'/L_a| tau
     double skin = 0.1;                                      ///< Verlet skin, a
     int threads = 1;                                        ///< OpenMP threads of the force loop
+};
+
+/// Special modes of a run, fixed when the Engine is made; the default is none of them.
+struct Modes {
+    /// Per sphere, 1 for a sphere that does not move (empty: every sphere moves). Contacts
+    /// between two frozen spheres are not evaluated; their histories stay as they were.
+    /// Engine::freeze adds spheres to it during the run (treatment II: a rattler at rest
+    /// becomes a support for the others).
+    std::vector<char> frozen;
+    /// Constant extra force on each sphere, P a^2 (empty: none; treatment II pushes rattlers).
+    std::vector<Vec3> external_force;
+    /// Only pairs that carry a contact history (touching at the last step, or listed in
+    /// Packing::contacts when the Engine was made) interact: a contact that opens is gone for
+    /// good and no new one forms (the divalent stability test of the paper's appendix D).
+    bool no_new_contacts = false;
 };
 
 /// dt = factor sqrt(m_min / K_N) where K_N is the Hertz stiffness of a contact carrying the
@@ -40,7 +58,9 @@ double time_step(const Packing& p, double factor);
 /// all a Packing holds, so a run resumed from a file repeats the uninterrupted one bit for bit.
 class Engine {
   public:
-    Engine(Packing& p, const Options& o);
+    /// `modes` (frozen spheres, external forces, no new contacts) hold for the Engine's life;
+    /// their per-sphere vectors must be empty or of size p.size().
+    Engine(Packing& p, const Options& o, Modes modes = {});
 
     /// One time step: drift positions and cell, evaluate contact forces, kick velocities and
     /// the cell.
@@ -61,15 +81,9 @@ class Engine {
     /// Net total force and torque on each sphere at the last evaluation.
     const std::vector<Vec3>& force() const { return force_; }
 
-    /// Spheres that do not move (treatment II freezes the backbone). Contacts between two
-    /// frozen spheres are not evaluated; their histories stay as they were.
-    std::vector<char> frozen;
-    /// Constant extra force on each sphere, P a^2 (treatment II pushes rattlers).
-    std::vector<Vec3> external_force;
-    /// Only pairs that carry a contact history (touching at the last step, or listed in
-    /// Packing::contacts when the Engine was made) interact: a contact that opens is gone for
-    /// good and no new one forms (the divalent stability test of the paper's appendix D).
-    bool no_new_contacts = false;
+    const Modes& modes() const { return modes_; }
+    /// From the next step on, sphere i does not move (its velocities are zeroed at the kick).
+    void freeze(std::size_t i);
 
   private:
     void compute_forces();
@@ -94,6 +108,7 @@ class Engine {
 
     Packing& p_;
     Options opt_;
+    Modes modes_;
     contact::Law law_;
     double dt_ = 0.0;
     double cell_mass_ = 1.0;

@@ -2,7 +2,7 @@
 
 #include "contact/hertz_mindlin.hpp"
 
-#include "md/stress.hpp"
+#include "contact/stress.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -39,7 +39,7 @@ EquilibriumReport check_equilibrium(const Packing& p, const EquilibriumThreshold
         fmax = std::max(fmax, F[i].norm());
         mmax = std::max(mmax, M[i].norm());
     }
-    const Stress s = stress(p);
+    const contact::Stress s = contact::stress(p);
     double serr = 0.0;
     for (int a = 0; a < 3; ++a)
         serr = std::max(serr, std::abs(s.contact(a, a) - p.pressure_target) / p.pressure_target);

@@ -1,6 +1,6 @@
 #pragma once
 // md/ owns soft-sphere molecular dynamics: the force loop, the integrator, the stress-controlled
-// cell, the stress and the equilibrium criteria. It may call geometry/, contact/, neighbor/.
+// cell and the equilibrium criteria. It may call geometry/, contact/, neighbor/.
 #include "geometry/packing.hpp"
 
 #include <string>

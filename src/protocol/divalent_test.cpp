@@ -63,8 +63,9 @@ DivalentRun drive(const Packing& start, const StartContacts& s0,
     mo.dt_factor = o.dt_factor;
     mo.stress_control = true;
     mo.threads = o.threads;
-    md::Engine engine(p, mo);
-    engine.no_new_contacts = !new_contacts;
+    md::Modes modes;
+    modes.no_new_contacts = !new_contacts;
+    md::Engine engine(p, mo, modes);
     const long total = static_cast<long>(std::ceil(o.time / engine.dt()));
     const int every = std::max(1, o.check_every);
     double next_trace = 0.0;

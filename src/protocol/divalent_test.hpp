@@ -1,6 +1,6 @@
 #pragma once
 // protocol/ owns the assembling procedures of SPEC section 6 as recipes of stages, and the
-// numerical experiments that drive a packing (the divalent stability test of appendix D).
+// numerical experiments that drive a packing (treatment II, the divalent test of appendix D).
 // It may call every layer below it: geometry/, contact/, md/, edmd/, analysis/, rigidity/.
 #include "geometry/packing.hpp"
 

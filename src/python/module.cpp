@@ -9,6 +9,7 @@
 #include "io/formats_picture.hpp"
 #include "md/equilibrium.hpp"
 #include "protocol/recipe.hpp"
+#include "protocol/treatment2.hpp"
 #include "rigidity/rigidity.hpp"
 
 #include <nlohmann/json.hpp>
@@ -19,6 +20,7 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 
 namespace py = pybind11;
 using namespace pybind11::literals;
@@ -594,13 +596,14 @@ keyword (max_time, I_max, probe_time, ...).)");
             o.rattler_tolerance = rattler_tolerance;
             o.dc = std::move(dc);
             o.fit_h_max = fit_h_max;
-            o.treatment_II = treatment_II;
             o.divalent_list = divalent_list;
             o.tangential_forces_known = s.tangential_forces_known;
             json r;
             {
                 py::gil_scoped_release nogil;
-                r = analysis::analyze(s.p, o);
+                std::optional<analysis::TreatmentII> t2;
+                if (treatment_II) t2 = protocol::treatment_II(s.p, o);
+                r = analysis::analyze(s.p, o, t2 ? &*t2 : nullptr);
                 r["equilibrium"] = equilibrium_json(s.p);
                 if (rigidity) r.update(rigidity::rigidity_json(s.p));
             }

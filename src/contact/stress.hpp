@@ -1,11 +1,12 @@
 #pragma once
-// md/ owns soft-sphere molecular dynamics: the force loop, the integrator, the stress-controlled
-// cell, the stress and the equilibrium criteria. It may call geometry/, contact/, neighbor/.
+// contact/ owns the contact law of SPEC section 2 (Hertz, normal viscosity, Mindlin tangential
+// spring with Walton rescaling, Coulomb, transport with the contact), the contacts a packing's
+// overlaps imply and the stress of its contact forces. It calls only geometry/.
 #include "geometry/packing.hpp"
 
 #include <Eigen/Core>
 
-namespace granpack::md {
+namespace granpack::contact {
 
 /// Stress tensor (units P), split into its kinetic and contact parts.
 struct Stress {
@@ -16,8 +17,9 @@ struct Stress {
 };
 
 /// sigma_ab = (1/Omega)[sum_i m v_i^a v_i^b + sum_{i<j} F_ij^a r_ij^b] (SPEC section 3). The
-/// one routine that turns sums into a stress: the cell controller, the output, the equilibrium
-/// detector and the tests all go through it.
+/// one routine that turns sums into a stress: the cell controller (md/), the equilibrium
+/// detector, the analysis report and the tests all go through it. It lives below md/ and
+/// analysis/ so that analysis/ reads stresses without depending on the dynamics.
 Stress make_stress(const Eigen::Matrix3d& mvv_sum, const Eigen::Matrix3d& virial_sum,
                    double volume);
 
@@ -30,4 +32,4 @@ Eigen::Matrix3d elastic_virial_sum(const Packing& p);
 /// Stress of a packing from its velocities and its contacts' elastic forces.
 Stress stress(const Packing& p);
 
-} // namespace granpack::md
+} // namespace granpack::contact

@@ -1,11 +1,11 @@
-// Tests of analysis/ treatment II (SPEC section 7): rattlers pushed by random forces in a
-// frozen backbone come to rest on at least 3 contacts; the backbone does not move; the
-// identity z_II(0) = z + 6 x0 - 2 N_rr / n holds when each rattler rests on exactly 3.
-#include "analysis/treatment2.hpp"
+// Tests of treatment II (SPEC section 7; dynamics in protocol/, counts in analysis/): rattlers
+// pushed by random forces in a frozen backbone come to rest on at least 3 contacts; the
+// backbone does not move; the identity z_II(0) = z + 6 x0 - 2 N_rr / n holds when each
+// rattler rests on exactly 3; the report with a treatment II result has its II entries.
+#include "protocol/treatment2.hpp"
 
-#include "analysis/pairs.hpp"
-#include "contact/hertz_mindlin.hpp"
-#include "geometry/lattice.hpp"
+#include "analysis/report.hpp"
+#include "fixtures.hpp"
 
 #include <gtest/gtest.h>
 
@@ -18,30 +18,15 @@ using namespace granpack::analysis;
 TEST(TreatmentII, CagedSmallSpheresComeToRestOnThreeContacts) {
     // Frictionless fcc (256 spheres, overlap 5e-5 a, Hertz forces ~ P a^2) with four vacancies
     // far apart, each holding a loose sphere of radius 0.3 a at its centre (a 0.2 a cage).
-    Packing p = fcc_lattice(4, 0.6, 0.0, 1);
-    const double h = 5e-5;
-    const double nn = p.cell.L.x() / 4 / std::sqrt(2.0);
-    for (auto& ri : p.r)
-        ri *= (1.0 - h) / nn;
-    p.cell.L *= (1.0 - h) / nn;
+    Packing p = test::fcc_unit(4, 5e-5);
     p.material.mu = 0.0;
     const int vac[4] = {0, 42, 130, 211};
     for (int i : vac)
         p.R[i] = 0.3;
-    const contact::Law law = contact::Law::from(p.material);
-    for (const auto& pr : pairs_within(p, 1.2)) {
-        if (p.R[pr.i] + p.R[pr.j] <= pr.r) continue;
-        ContactState c;
-        c.i = pr.i;
-        c.j = pr.j;
-        c.h = p.R[pr.i] + p.R[pr.j] - pr.r;
-        c.N = law.normal_force(c.h, 0.25);
-        c.n = pr.d / pr.r;
-        p.contacts.push_back(c);
-    }
+    contact::contacts_from_overlaps(p);
     const Backbone b = find_backbone(p);
     ASSERT_EQ(b.n_rattlers, 4);
-    const TreatmentII t = treatment_II(p, b);
+    const TreatmentII t = protocol::treatment_II(p, b);
     EXPECT_TRUE(t.all_rest) << t.n_resting << " of 4 at rest after " << t.steps << " steps";
     EXPECT_EQ(t.max_backbone_displacement, 0.0);
     for (int i : vac) {
@@ -64,4 +49,15 @@ TEST(TreatmentII, CagedSmallSpheresComeToRestOnThreeContacts) {
         EXPECT_NEAR(t.z_II0, t.z_identity, 1e-12);
     }
     EXPECT_NEAR(t.z_II0 - t.z_identity, 2.0 * (t.rattler_backbone_contacts - 12) / 256.0, 1e-12);
+    // The report takes the result as given (analysis/ runs no dynamics): II entries with it,
+    // none without.
+    const nlohmann::json with = analyze(p, Options{}, &t);
+    EXPECT_EQ(with["treatment_II"]["z_II0"].get<double>(), t.z_II0);
+    EXPECT_EQ(with["treatment_II"]["steps"].get<long>(), t.steps);
+    EXPECT_TRUE(with["z_h"].contains("II"));
+    EXPECT_TRUE(with["pair_correlation"].contains("II"));
+    const nlohmann::json without = analyze(p);
+    EXPECT_FALSE(without.contains("treatment_II"));
+    EXPECT_FALSE(without["z_h"].contains("II"));
+    EXPECT_EQ(with["z_h"]["I"], without["z_h"]["I"]);
 }

@@ -1,6 +1,6 @@
-#include "md/stress.hpp"
+#include "contact/stress.hpp"
 
-namespace granpack::md {
+namespace granpack::contact {
 
 Stress make_stress(const Eigen::Matrix3d& mvv_sum, const Eigen::Matrix3d& virial_sum,
                    double volume) {
@@ -31,4 +31,4 @@ Stress stress(const Packing& p) {
     return make_stress(kinetic_sum(p), elastic_virial_sum(p), p.cell.volume());
 }
 
-} // namespace granpack::md
+} // namespace granpack::contact
