@@ -5,8 +5,9 @@
 #include "analysis/coordination.hpp"
 #include "analysis/forces.hpp"
 #include "analysis/motifs.hpp"
-#include "analysis/pairs.hpp"
+#include "fixtures.hpp"
 #include "geometry/lattice.hpp"
+#include "geometry/pair_search.hpp"
 
 #include <gtest/gtest.h>
 
@@ -42,32 +43,6 @@ Packing graph(int n, double mu) {
 void contact_all_neighbours(Packing& p) {
     for (const auto& pr : pairs_within(p, 1.2))
         touch(p, pr.i, pr.j);
-}
-
-Packing hcp_lattice(int nx, int ny, int nz) {
-    Packing p;
-    const double b = std::sqrt(3.0), c = std::sqrt(8.0 / 3.0);
-    p.cell.L = Vec3(nx, ny * b, nz * c);
-    const double basis[4][3] = {
-        {0, 0, 0}, {0.5, 0.5, 0}, {0.5, 1.0 / 6.0, 0.5}, {0, 2.0 / 3.0, 0.5}};
-    for (int x = 0; x < nx; ++x)
-        for (int y = 0; y < ny; ++y)
-            for (int z = 0; z < nz; ++z)
-                for (const auto& e : basis)
-                    p.r.push_back(Vec3(x + e[0], (y + e[1]) * b, (z + e[2]) * c));
-    p.R.assign(p.r.size(), 0.5);
-    p.material.mu = 0.3;
-    return p;
-}
-
-Packing fcc_unit(int k) {
-    Packing p = fcc_lattice(k, 0.6, 0.0, 1);
-    const double nn = p.cell.L.x() / k / std::sqrt(2.0);
-    for (auto& ri : p.r)
-        ri /= nn;
-    p.cell.L /= nn;
-    p.material.mu = 0.3;
-    return p;
 }
 
 } // namespace
@@ -139,7 +114,8 @@ TEST(Motifs, TwoTetrahedraSharingAFace) {
 TEST(Motifs, FccAndHcpLattices) {
     // Both close packings: 8 triangles and 2 tetrahedra per sphere. In fcc every face of a
     // tetrahedron faces an octahedron; in hcp the tetrahedra pair up across the layers.
-    Packing fcc = fcc_unit(3);
+    Packing fcc = test::fcc_unit(3);
+    fcc.material.mu = 0.3;
     contact_all_neighbours(fcc);
     const Motifs mf = contact_motifs(fcc, find_backbone(fcc));
     const long n = static_cast<long>(fcc.size());
@@ -149,7 +125,8 @@ TEST(Motifs, FccAndHcpLattices) {
     EXPECT_DOUBLE_EQ(mf.fraction_in_tetrahedron, 1.0);
     EXPECT_DOUBLE_EQ(mf.triangles_per_sphere, 24.0);
 
-    Packing hcp = hcp_lattice(4, 3, 3);
+    Packing hcp = test::hcp_lattice(4, 3, 3);
+    hcp.material.mu = 0.3;
     contact_all_neighbours(hcp);
     const Motifs mh = contact_motifs(hcp, find_backbone(hcp));
     const long nh = static_cast<long>(hcp.size());

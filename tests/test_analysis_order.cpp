@@ -1,8 +1,10 @@
 // Tests of analysis/ bond-orientational order (SPEC section 7): textbook Steinhardt values of
 // perfect lattices, rotational invariance, crystalline spheres and clusters.
 #include "analysis/bond_order.hpp"
-#include "analysis/pairs.hpp"
+
+#include "fixtures.hpp"
 #include "geometry/lattice.hpp"
+#include "geometry/pair_search.hpp"
 
 #include <gtest/gtest.h>
 
@@ -14,23 +16,6 @@ using namespace granpack::analysis;
 
 namespace {
 
-/// hcp with nearest-neighbour distance 1 in an orthorhombic cell of nx x ny x nz cells of
-/// size 1 x sqrt(3) x sqrt(8/3), 4 spheres each (A layer at z = 0, B layer at z = c/2).
-Packing hcp_lattice(int nx, int ny, int nz) {
-    Packing p;
-    const double a = 1.0, b = std::sqrt(3.0), c = std::sqrt(8.0 / 3.0);
-    p.cell.L = Vec3(nx * a, ny * b, nz * c);
-    const double basis[4][3] = {
-        {0, 0, 0}, {0.5, 0.5, 0}, {0.5, 1.0 / 6.0, 0.5}, {0, 2.0 / 3.0, 0.5}};
-    for (int x = 0; x < nx; ++x)
-        for (int y = 0; y < ny; ++y)
-            for (int z = 0; z < nz; ++z)
-                for (const auto& e : basis)
-                    p.r.push_back(Vec3((x + e[0]) * a, (y + e[1]) * b, (z + e[2]) * c));
-    p.R.assign(p.r.size(), 0.5);
-    return p;
-}
-
 Packing sc_lattice(int k) {
     Packing p;
     p.cell.L = Vec3(k, k, k);
@@ -39,18 +24,6 @@ Packing sc_lattice(int k) {
             for (int z = 0; z < k; ++z)
                 p.r.push_back(Vec3(x, y, z) + Vec3::Constant(0.5));
     p.R.assign(p.r.size(), 0.5);
-    return p;
-}
-
-/// fcc scaled so that the nearest-neighbour distance is 1.
-Packing fcc_unit(int k) {
-    Packing p = fcc_lattice(k, 0.6, 0.0, 1);
-    const double nn = p.cell.L.x() / k / std::sqrt(2.0);
-    for (auto& ri : p.r)
-        ri /= nn;
-    p.cell.L /= nn;
-    for (auto& Ri : p.R)
-        Ri = 0.5;
     return p;
 }
 
@@ -85,7 +58,7 @@ TEST(SphericalHarmonics, AdditionTheoremAndClosedForm) {
 }
 
 TEST(BondOrder, PerfectFcc) {
-    const Packing p = fcc_unit(4);
+    const Packing p = test::fcc_unit(4);
     const BondOrder b = bond_order(p, 1.2);
     EXPECT_EQ(b.n_bonds, 6 * b.n);
     for (int i = 0; i < b.n; ++i) {
@@ -96,7 +69,7 @@ TEST(BondOrder, PerfectFcc) {
     EXPECT_NEAR(b.Q6_local_mean, 0.574524, 1e-6);
     // All environments are the same orientation: global equals local.
     EXPECT_NEAR(b.Q6_global, 0.574524, 1e-6);
-    EXPECT_NEAR(global_Q6(p, 1.2), 0.574524, 1e-6);
+    EXPECT_NEAR(global_bond_order(p, 6, 1.2), 0.574524, 1e-6);
     EXPECT_DOUBLE_EQ(b.Z, 12.0);
     EXPECT_DOUBLE_EQ(b.x_cr, 1.0);
     EXPECT_DOUBLE_EQ(b.Z_cr, 12.0);
@@ -110,7 +83,7 @@ TEST(BondOrder, PerfectFcc) {
 }
 
 TEST(BondOrder, PerfectHcp) {
-    const Packing p = hcp_lattice(4, 3, 3);
+    const Packing p = test::hcp_lattice(4, 3, 3);
     const BondOrder b = bond_order(p, 1.2);
     EXPECT_EQ(b.n_bonds, 6 * b.n);
     for (int i = 0; i < b.n; ++i) {
@@ -173,7 +146,7 @@ TEST(BondOrder, IdealGasIsDisordered) {
     // Uncorrelated bonds: |q_6m| ~ 1/sqrt(4 pi N_b), so Q6 ~ sqrt(13/(13 N_b))... far below 0.05.
     EXPECT_LT(b.Q6_global, 0.05);
     EXPECT_LT(b.x_cr, 0.01);
-    EXPECT_NEAR(global_Q6(p, 1.4), b.Q6_global, 1e-12);
+    EXPECT_NEAR(global_bond_order(p, 6, 1.4), b.Q6_global, 1e-12);
     // Ideal gas: Z = rho (4/3) pi dc^3 within a few standard errors.
     const double Zexp = (n - 1) / p.cell.volume() * 4.0 / 3.0 * M_PI * std::pow(1.4, 3);
     EXPECT_NEAR(b.Z, Zexp, 5.0 * std::sqrt(2.0 * Zexp / n));

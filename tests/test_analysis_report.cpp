@@ -2,9 +2,8 @@
 // (compressed fcc: every quantity known in closed form), and aggregation over samples.
 #include "analysis/report.hpp"
 
-#include "analysis/pairs.hpp"
 #include "contact/hertz_mindlin.hpp"
-#include "geometry/lattice.hpp"
+#include "fixtures.hpp"
 
 #include <gtest/gtest.h>
 
@@ -14,35 +13,9 @@
 using namespace granpack;
 using namespace granpack::analysis;
 
-namespace {
-
-/// fcc with nearest-neighbour distance 1 - h (diameter 1): all 12 neighbours overlap by h,
-/// with Hertz forces; frictionless.
-Packing compressed_fcc(int k, double h) {
-    Packing p = fcc_lattice(k, 0.6, 0.0, 1);
-    const double nn = p.cell.L.x() / k / std::sqrt(2.0);
-    for (auto& ri : p.r)
-        ri *= (1.0 - h) / nn;
-    p.cell.L *= (1.0 - h) / nn;
-    p.material.mu = 0.0;
-    const contact::Law law = contact::Law::from(p.material);
-    for (const auto& pr : pairs_within(p, 1.2)) {
-        ContactState c;
-        c.i = pr.i;
-        c.j = pr.j;
-        c.h = 1.0 - pr.r;
-        c.N = law.normal_force(c.h, 0.25);
-        c.n = pr.d / pr.r;
-        p.contacts.push_back(c);
-    }
-    return p;
-}
-
-} // namespace
-
 TEST(Report, CompressedFccKeysAndValues) {
     const double h = 1e-3;
-    const Packing p = compressed_fcc(4, h);
+    const Packing p = test::compressed_fcc(4, h);
     Options opt;
     opt.fit_h_max = 0.3;
     const nlohmann::json j = analyze(p, opt);
@@ -95,7 +68,7 @@ TEST(Report, ImportedPackingHasNoFrictionMobilisation) {
     Options opt;
     opt.tangential_forces_known = false;
     opt.curves = false;
-    const nlohmann::json j = analyze(compressed_fcc(3, 1e-3), opt);
+    const nlohmann::json j = analyze(test::compressed_fcc(3, 1e-3), opt);
     EXPECT_TRUE(j["forces"]["M_1"].is_null());
     EXPECT_FALSE(j["forces"]["tangential_known"].get<bool>());
     EXPECT_FALSE(j.contains("pair_correlation"));
@@ -104,8 +77,8 @@ TEST(Report, ImportedPackingHasNoFrictionMobilisation) {
 TEST(Report, AggregationMeanAndSampleStd) {
     Options opt;
     opt.dc = {1.2};
-    std::vector<Packing> ps{compressed_fcc(3, 1e-3), compressed_fcc(3, 2e-3),
-                            compressed_fcc(3, 4e-3)};
+    std::vector<Packing> ps{test::compressed_fcc(3, 1e-3), test::compressed_fcc(3, 2e-3),
+                            test::compressed_fcc(3, 4e-3)};
     const nlohmann::json all = analyze(ps, opt);
     EXPECT_EQ(all["n_samples"], 3);
     ASSERT_EQ(all["samples"].size(), 3u);

@@ -1,6 +1,8 @@
 // Analytic two-sphere tests of the contact law (SPEC section 2), through the kernel and the
 // engine.
 #include "contact/hertz_mindlin.hpp"
+#include "contact/overlaps.hpp"
+#include "fixtures.hpp"
 #include "md/engine.hpp"
 
 #include <gtest/gtest.h>
@@ -294,4 +296,37 @@ TEST(Objectivity, RigidRotationKeepsForcesAndTurnsT) {
     std::printf("rotated by %.3f rad: |T - R T0| / |T0| = %.3e\n", Omega.norm() * dt * steps,
                 (hist.T - expected).norm() / T0.norm());
     EXPECT_LT((hist.T - expected).norm(), 1e-6 * T0.norm()) << "T must turn with the pair";
+}
+
+TEST(ContactsFromOverlaps, CompressedFccAndASmallCell) {
+    // fcc with nearest neighbours 1 - h apart: 12 contacts per sphere, Hertz forces of h,
+    // sorted by (i, j), normals from i to j's nearest image.
+    const double h = 2e-3;
+    const Packing p = test::compressed_fcc(3, h);
+    ASSERT_EQ(p.contacts.size(), 6 * p.size());
+    const contact::Law law = contact::Law::from(p.material);
+    for (std::size_t k = 0; k < p.contacts.size(); ++k) {
+        const auto& c = p.contacts[k];
+        EXPECT_LT(c.i, c.j);
+        if (k > 0) {
+            const auto& b = p.contacts[k - 1];
+            EXPECT_TRUE(b.i < c.i || (b.i == c.i && b.j < c.j));
+        }
+        EXPECT_NEAR(c.h, h, 1e-12);
+        EXPECT_NEAR(c.N, law.normal_force(h, 0.25), 1e-9 * c.N);
+        EXPECT_NEAR((c.n - p.cell.branch(p.r[c.i], p.r[c.j]).normalized()).norm(), 0.0, 1e-12);
+        EXPECT_EQ(c.T, Vec3::Zero());
+    }
+    // A cell smaller than two contact distances (1.5 a): two spheres overlapping across the
+    // face, one far one, found by the all-pairs fallback at the nearest image.
+    Packing s;
+    s.cell.L = Vec3(1.5, 1.5, 1.5);
+    s.r = {Vec3(0.05, 0.7, 0.7), Vec3(1.0, 0.7, 0.7), Vec3(0.5, 0.0, 0.0)};
+    s.R = {0.5, 0.5, 0.1};
+    contact::contacts_from_overlaps(s);
+    ASSERT_EQ(s.contacts.size(), 1u);
+    EXPECT_EQ(s.contacts[0].i, 0);
+    EXPECT_EQ(s.contacts[0].j, 1);
+    EXPECT_NEAR(s.contacts[0].h, 0.45, 1e-12); // distance 0.55 through the face
+    EXPECT_NEAR((s.contacts[0].n - Vec3(-1.0, 0.0, 0.0)).norm(), 0.0, 1e-12);
 }

@@ -1,0 +1,179 @@
+// Tests of geometry/: the periodic cell (wrap, nearest-image branch vectors against brute force
+// over the 27 images, scaled <-> physical, volume), the one periodic pair search (equal to brute
+// force, small-cell fallback, order) and the global Steinhardt order on lattices.
+#include "fixtures.hpp"
+#include "geometry/cell.hpp"
+#include "geometry/pair_search.hpp"
+#include "geometry/steinhardt.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <tuple>
+#include <vector>
+
+using namespace granpack;
+
+namespace {
+
+Cell box(double x, double y, double z) {
+    Cell c;
+    c.L = Vec3(x, y, z);
+    return c;
+}
+
+/// n random points in the cell (uniform in the scaled cube), some just at its faces.
+std::vector<Vec3> random_points(const Cell& c, int n, std::uint64_t seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    std::vector<Vec3> r;
+    for (int i = 0; i < n; ++i)
+        r.push_back(Vec3(u(rng), u(rng), u(rng)).cwiseProduct(c.L));
+    r.push_back(Vec3::Zero());
+    r.push_back(c.L * (1.0 - 1e-15));
+    return r;
+}
+
+/// The shortest of the 27 image vectors r_j + n L - r_i.
+Vec3 brute_branch(const Cell& c, const Vec3& ri, const Vec3& rj) {
+    Vec3 best = rj - ri;
+    for (int x = -1; x <= 1; ++x)
+        for (int y = -1; y <= 1; ++y)
+            for (int z = -1; z <= 1; ++z) {
+                const Vec3 d = rj + Vec3(x, y, z).cwiseProduct(c.L) - ri;
+                if (d.squaredNorm() < best.squaredNorm()) best = d;
+            }
+    return best;
+}
+
+/// Brute force: every pair i < j whose shortest image is closer than rc, sorted.
+std::vector<std::pair<int, int>> brute_pairs(const Cell& c, const std::vector<Vec3>& r, double rc) {
+    std::vector<std::pair<int, int>> out;
+    for (int i = 0; i < static_cast<int>(r.size()); ++i)
+        for (int j = i + 1; j < static_cast<int>(r.size()); ++j)
+            if (brute_branch(c, c.wrap(r[i]), c.wrap(r[j])).norm() < rc) out.emplace_back(i, j);
+    return out;
+}
+
+} // namespace
+
+TEST(Cell, VolumeScaledPhysicalAndWrap) {
+    const Cell c = box(2.0, 3.0, 5.0);
+    EXPECT_DOUBLE_EQ(c.volume(), 30.0);
+    const Vec3 r(1.0, -0.5, 12.5); // outside: one cell below in y, two above in z
+    const Vec3 s = c.to_scaled(r);
+    for (int a = 0; a < 3; ++a) {
+        EXPECT_GE(s[a], 0.0);
+        EXPECT_LT(s[a], 1.0);
+    }
+    EXPECT_NEAR(s.x(), 0.5, 1e-15);
+    EXPECT_NEAR(s.y(), 2.5 / 3.0, 1e-15);
+    EXPECT_NEAR(s.z(), 0.5, 1e-15);
+    const Vec3 w = c.wrap(r);
+    EXPECT_NEAR((w - Vec3(1.0, 2.5, 2.5)).norm(), 0.0, 1e-14);
+    // scaled -> physical -> scaled is the identity inside the cell.
+    const Vec3 inside(0.3, 2.9, 0.1);
+    EXPECT_NEAR((c.to_scaled(inside).cwiseProduct(c.L) - inside).norm(), 0.0, 1e-15);
+    // Wrapping is idempotent and moves a point by whole cell vectors only.
+    EXPECT_EQ(c.wrap(w), w);
+    const Vec3 shift = (r - w).cwiseQuotient(c.L);
+    for (int a = 0; a < 3; ++a)
+        EXPECT_NEAR(shift[a], std::round(shift[a]), 1e-12);
+    EXPECT_NEAR(c.strain_rate().norm(), 0.0, 0.0);
+}
+
+TEST(Cell, BranchIsTheShortestOfThe27Images) {
+    const Cell c = box(3.0, 4.5, 6.0);
+    const auto r = random_points(c, 200, 3);
+    for (std::size_t i = 0; i + 1 < r.size(); ++i) {
+        const Vec3 d = c.branch(r[i], r[i + 1]);
+        const Vec3 ref = brute_branch(c, r[i], r[i + 1]);
+        EXPECT_NEAR((d - ref).norm(), 0.0, 1e-12) << i;
+        // Antisymmetric, and each component within half a cell edge.
+        EXPECT_NEAR((c.branch(r[i + 1], r[i]) + d).norm(), 0.0, 1e-12);
+        for (int a = 0; a < 3; ++a)
+            EXPECT_LE(std::abs(d[a]), 0.5 * c.L[a] * (1.0 + 1e-15));
+        // minimum_image_scaled of the scaled difference is the same vector.
+        EXPECT_NEAR((c.minimum_image_scaled(c.to_scaled(r[i + 1]) - c.to_scaled(r[i])) - d).norm(),
+                    0.0, 1e-12);
+    }
+}
+
+TEST(PairSearch, EqualsBruteForceSortedAndCellListed) {
+    // 5.2 / 1.3 = 4 bins per side in x: the cell list, not the fallback.
+    const Cell c = box(5.2, 6.1, 7.3);
+    const auto r = random_points(c, 400, 11);
+    const double rc = 1.3;
+    const auto want = brute_pairs(c, r, rc);
+    ASSERT_GT(want.size(), 100u);
+    const auto got = pairs_within(c, r, rc);
+    ASSERT_EQ(got.size(), want.size());
+    for (std::size_t k = 0; k < got.size(); ++k) {
+        EXPECT_EQ(got[k].i, want[k].first);
+        EXPECT_EQ(got[k].j, want[k].second);
+        const Vec3 ref = brute_branch(c, c.wrap(r[got[k].i]), c.wrap(r[got[k].j]));
+        EXPECT_NEAR((got[k].d - ref).norm(), 0.0, 1e-12);
+        EXPECT_EQ(got[k].r, std::sqrt(got[k].d.squaredNorm()));
+    }
+    // The callback form visits the same pairs once each, i < j, in an order of its own, with
+    // the same bits of d.
+    std::vector<Pair> seen;
+    for_each_pair_within(c, r, rc, [&](int i, int j, const Vec3& d) {
+        EXPECT_LT(i, j);
+        seen.push_back(Pair{i, j, d, 0.0});
+    });
+    ASSERT_EQ(seen.size(), got.size());
+    const bool already_sorted =
+        std::is_sorted(seen.begin(), seen.end(), [](const Pair& a, const Pair& b) {
+            return std::tie(a.i, a.j) < std::tie(b.i, b.j);
+        });
+    EXPECT_FALSE(already_sorted); // bins order: pairs_within must sort for sums over pairs
+    std::sort(seen.begin(), seen.end(),
+              [](const Pair& a, const Pair& b) { return std::tie(a.i, a.j) < std::tie(b.i, b.j); });
+    for (std::size_t k = 0; k < got.size(); ++k) {
+        EXPECT_EQ(seen[k].i, got[k].i);
+        EXPECT_EQ(seen[k].j, got[k].j);
+        EXPECT_EQ(seen[k].d, got[k].d);
+    }
+}
+
+TEST(PairSearch, SmallCellFallsBackToAllPairsAtTheNearestImage) {
+    // 2.5 / 1.0 = 2 bins per side: the 27 neighbouring bins would repeat. All pairs, each once,
+    // in the order i ascending then j, at the nearest image.
+    const Cell c = box(2.5, 2.5, 2.5);
+    const auto r = random_points(c, 30, 5);
+    const auto want = brute_pairs(c, r, 1.0);
+    std::vector<std::pair<int, int>> got;
+    for_each_pair_within(c, r, 1.0, [&](int i, int j, const Vec3& d) {
+        got.emplace_back(i, j);
+        EXPECT_NEAR((d - brute_branch(c, c.wrap(r[i]), c.wrap(r[j]))).norm(), 0.0, 1e-12);
+    });
+    EXPECT_EQ(got, want); // same pairs, and already in (i, j) order
+    // A cut-off beyond half the cell: one call per pair (its nearest image), never more.
+    int calls = 0;
+    for_each_pair_within(c, r, 10.0, [&](int, int, const Vec3&) { ++calls; });
+    EXPECT_EQ(calls, static_cast<int>(r.size() * (r.size() - 1) / 2));
+    // The sorted form refuses it: a pair would be within rc at several images.
+    EXPECT_THROW(pairs_within(c, r, 1.25), std::invalid_argument);
+    EXPECT_THROW(pairs_within(c, r, 0.0), std::invalid_argument);
+    EXPECT_NO_THROW(pairs_within(c, r, 1.2));
+}
+
+TEST(Steinhardt, GlobalOrderOfLatticesAndTheOneRoutine) {
+    const Packing fcc = test::fcc_unit(4);
+    EXPECT_NEAR(global_bond_order(fcc, 6, 1.2), 0.574524, 1e-6);
+    EXPECT_NEAR(global_bond_order(fcc, 4, 1.2), 0.190941, 1e-6);
+    // From a pair list or from positions: the same bits.
+    const auto bonds = pairs_within(fcc, 1.2);
+    EXPECT_EQ(bonds.size(), 6u * fcc.size());
+    EXPECT_EQ(global_bond_order(bonds, 6), global_bond_order(fcc.cell, fcc.r, 6, 1.2));
+    EXPECT_EQ(global_bond_order(std::vector<Pair>{}, 6), 0.0);
+    EXPECT_THROW(global_bond_order(bonds, 5), std::invalid_argument);
+    // One bond: Q_l of a single direction is 1 for every even l.
+    const std::vector<Pair> one{{0, 1, Vec3(0.3, -0.4, 1.2), Vec3(0.3, -0.4, 1.2).norm()}};
+    for (int l = 0; l <= 12; l += 2)
+        EXPECT_NEAR(global_bond_order(one, l), 1.0, 1e-12) << l;
+}
