@@ -1,6 +1,6 @@
 #pragma once
-// neighbor/ owns the cell lists and the Verlet neighbour list (with the per-pair contact
-// history it carries across rebuilds). It may call geometry/ and contact/ (for History).
+// neighbor/ owns the Verlet neighbour list (with the per-pair contact history it carries
+// across rebuilds). It may call geometry/ (the pair search) and contact/ (for History).
 #include "contact/hertz_mindlin.hpp"
 #include "geometry/packing.hpp"
 
