@@ -6,8 +6,8 @@ find_package(PNG REQUIRED)
 add_library(granpack_io STATIC packing_file.cpp text_file.cpp formats.cpp lammps_dump.cpp
                                formats_picture.cpp shipped_files.cpp)
 target_include_directories(granpack_io PRIVATE ${HDF5_INCLUDE_DIRS})
-# analysis/ for contacts rebuilt from overlaps (io::rebuild_contacts) and the .vtu per-sphere
-# fields.
+# contact/ for contacts rebuilt from overlaps (io::rebuild_contacts); analysis/ for the .vtu
+# per-sphere fields and pictures.
 target_link_libraries(granpack_io PUBLIC granpack_geometry fmt::fmt PRIVATE ${HDF5_C_LIBRARIES}
                       granpack_analysis granpack_contact PNG::PNG)
 target_compile_definitions(granpack_io PRIVATE ${HDF5_DEFINITIONS})

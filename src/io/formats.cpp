@@ -1,11 +1,12 @@
 // io/ owns files: the HDF5 packing file (docs/FORMAT.md) and the exchange formats of
 // docs/IMPORT_EXPORT.md. It reads and writes Packings and never decides physics. It may call
-// geometry/, and analysis/ for contacts rebuilt from overlaps and the per-sphere fields of .vtu.
+// geometry/, contact/ for contacts rebuilt from overlaps, and analysis/ for the per-sphere fields
+// of .vtu and pictures.
 #include "io/formats.hpp"
 
 #include "analysis/backbone.hpp"
 #include "analysis/bond_order.hpp"
-#include "analysis/pairs.hpp"
+#include "contact/overlaps.hpp"
 #include "granpack/version.hpp"
 #include "io/text_file.hpp"
 
@@ -169,7 +170,7 @@ void rebuild_contacts(Packing& p, const std::string& path) {
     p.contacts.clear();
     if (p.r.empty()) return;
     try {
-        analysis::contacts_from_overlaps(p);
+        contact::contacts_from_overlaps(p);
     } catch (const std::invalid_argument& e) {
         throw FileError(path + ": cannot find the contacts: " + e.what());
     }

@@ -1,6 +1,7 @@
 // io/ owns files: the HDF5 packing file (docs/FORMAT.md) and the exchange formats of
 // docs/IMPORT_EXPORT.md. It reads and writes Packings and never decides physics. It may call
-// geometry/, and analysis/ for contacts rebuilt from overlaps and the per-sphere fields of .vtu.
+// geometry/, contact/ for contacts rebuilt from overlaps, and analysis/ for the per-sphere fields
+// of .vtu and pictures.
 #include "io/formats_picture.hpp"
 
 #include "io/packing_file.hpp"
