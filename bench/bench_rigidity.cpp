@@ -49,15 +49,15 @@ void BM_backbone_cholesky(benchmark::State& state) {
 BENCHMARK(BM_backbone_cholesky)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(2);
 
 // The whole analysis (backbone and whole-packing ranks, mechanisms, K1, K2, two Cholesky).
-void BM_rigidity_analyse(benchmark::State& state) {
+void BM_rigidity_analyze(benchmark::State& state) {
     const Packing p = network(state.range(0) ? 0.3 : 0.0);
     for (auto _ : state) {
-        const auto r = rigidity::analyse(p);
+        const auto r = rigidity::analyze(p);
         benchmark::DoNotOptimize(r.backbone.k);
         state.counters["identity_holds"] = r.backbone.identity_holds;
     }
 }
-BENCHMARK(BM_rigidity_analyse)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_rigidity_analyze)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 } // namespace
 

@@ -171,7 +171,7 @@ TEST(RigidityFramework, FccCrystalExactCounts) {
         const Packing p = fcc_network(3, 1e-3, 0.0, 1.0, mu, 39000.0, 7);
         const int n = static_cast<int>(p.size());
         ASSERT_EQ(static_cast<int>(p.contacts.size()), 6 * n); // 12 neighbours each
-        const Report r = analyse(p);
+        const Report r = analyze(p);
         EXPECT_EQ(r.n_backbone, n);
         EXPECT_EQ(r.backbone.k, 3) << "mu " << mu;
         // Frictionless: h = N_c - (3 n + 3 - 3) = 3 n; frictional: 3 N_c - 6 n = 12 n.
@@ -252,7 +252,7 @@ TEST(RigidityFramework, PerturbedFccWithVacanciesIdentity) {
     // mechanisms per vacancy. A perturbed crystal, 108 spheres, within reach of a dense SVD.
     for (double mu : {0.0, 0.3}) {
         const Packing p = with_vacancies(fcc_network(3, 1e-2, 3e-3, 1.0, mu, 39000.0, 21), 0.15, 5);
-        const Report r = analyse(p);
+        const Report r = analyze(p);
         EXPECT_LT(r.n_backbone, r.n);
         EXPECT_TRUE(r.backbone.identity_holds) << "mu " << mu << " k " << r.backbone.k
                                                << " geometric " << r.backbone.geometric.total();
@@ -291,7 +291,7 @@ TEST(RigidityFramework, ConcurrentAnalysesGiveTheSerialCounts) {
     // from two threads: unguarded, the ranks came out 3 too high (the translations lost) and
     // Cholesky factorisations failed. A network large enough for dense fronts (864 spheres).
     const Packing p = fcc_network(6, 1e-2, 3e-3, 0.39, 0.3, 181000.0, 7);
-    const Report serial = analyse(p);
+    const Report serial = analyze(p);
     ASSERT_GT(serial.backbone.Nc, 1000);
     constexpr int kThreads = 4, kRounds = 2; // unguarded, one round in three still passed
     std::vector<Report> got;
@@ -299,7 +299,7 @@ TEST(RigidityFramework, ConcurrentAnalysesGiveTheSerialCounts) {
         std::vector<Report> batch(kThreads);
         std::vector<std::thread> pool;
         for (int t = 0; t < kThreads; ++t)
-            pool.emplace_back([&, t] { batch[t] = analyse(p); });
+            pool.emplace_back([&, t] { batch[t] = analyze(p); });
         for (auto& th : pool)
             th.join();
         got.insert(got.end(), batch.begin(), batch.end());

@@ -158,7 +158,7 @@ TEST(RigidityStiffness, DivalentMechanismsMustBeBlocked) {
 TEST(RigidityStiffness, FrictionlessBackboneIsStable) {
     // Jittered FCC keeping 75 % of its contacts at random: z ~ 9, a rigid disordered network.
     const Packing p = fcc_network(3, 1e-2, 3e-3, 0.75, 0.0, 39000.0, 12);
-    const Report r = analyse(p);
+    const Report r = analyze(p);
     EXPECT_TRUE(r.K1.positive_definite);
     EXPECT_GT(r.K1.min_pivot, 0.0);
     EXPECT_EQ(r.K1.blocked_mechanisms, 0);

@@ -71,8 +71,8 @@ study::SampleWork stand_in(Recorder& rec) {
         rec.add("end " + s.label);
         return p;
     };
-    w.analyse = [&rec](const Packing& p) {
-        rec.add("analyse seed " + std::to_string(p.seed));
+    w.analyze = [&rec](const Packing& p) {
+        rec.add("analyze seed " + std::to_string(p.seed));
         return nlohmann::json{{"phi", 0.6 + 0.01 * static_cast<double>(p.seed)}};
     };
     return w;
@@ -139,7 +139,7 @@ TEST(Study, RunsSourcesFirstReusesFinishedSamplesAndAggregates) {
     Recorder other;
     ASSERT_TRUE(study::run_study(o, stand_in(other)));
     EXPECT_EQ(other.count("start "), 6u);
-    EXPECT_EQ(other.count("analyse "), 6u);
+    EXPECT_EQ(other.count("analyze "), 6u);
 }
 
 TEST(Study, ExistingOnlyAndBadPlans) {

@@ -27,7 +27,7 @@ CLI::App* cmd = nullptr;
 
 void add_paper(CLI::App& app) {
     cmd = app.add_subcommand("paper", "The study of the paper: every sample of every state, "
-                                      "analysed; writes DIR/results.json and DIR/report.md");
+                                      "analyzed; writes DIR/results.json and DIR/report.md");
     cmd->add_option("--n", args.study.n, "spheres per sample, 4 k^3")->capture_default_str();
     cmd->add_option("--samples", args.study.samples, "samples per state")
         ->capture_default_str()
@@ -52,7 +52,7 @@ void add_paper(CLI::App& app) {
     cmd->add_flag("!--no-rigidity", args.rigidity, "skip the rigidity analysis");
     cmd->add_flag("!--no-report", args.report, "write results.json only");
     cmd->add_flag("--existing-only", args.study.existing_only,
-                  "prepare nothing: analyse and report the samples already in DIR");
+                  "prepare nothing: analyze and report the samples already in DIR");
 }
 
 std::optional<int> run_paper() {
@@ -71,7 +71,7 @@ std::optional<int> run_paper() {
         po.from = from;
         return prepare_to_file(rec, par, s.file, po);
     };
-    work.analyse = [](const Packing& p) {
+    work.analyze = [](const Packing& p) {
         analysis::Options ao;
         ao.curves = true;
         nlohmann::json r = analysis::analyze(p, ao);

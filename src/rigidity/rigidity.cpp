@@ -31,7 +31,7 @@ FrameworkCounts count_framework(const Packing& p, const Framework& f, const Opti
     return c;
 }
 
-Report analyse(const Packing& p, const Options& o) {
+Report analyze(const Packing& p, const Options& o) {
     Report r;
     r.frictional = !p.material.frictionless();
     r.n = static_cast<int>(p.size());
@@ -179,7 +179,7 @@ nlohmann::json to_json(const Report& r) {
 }
 
 nlohmann::json rigidity_json(const Packing& p, const Options& o) {
-    return to_json(analyse(p, o));
+    return to_json(analyze(p, o));
 }
 
 } // namespace granpack::rigidity

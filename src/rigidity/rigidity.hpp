@@ -66,7 +66,7 @@ struct Report {
 };
 
 /// The rigidity analysis of SPEC section 7 on a packing with its contact list.
-Report analyse(const Packing& p, const Options& o = {});
+Report analyze(const Packing& p, const Options& o = {});
 
 /// {"rigidity": {...}}: every key documented in docs/RIGIDITY.md.
 nlohmann::json to_json(const Report& r);

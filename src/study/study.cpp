@@ -39,7 +39,7 @@ namespace {
 /// One sample, prepared (or reused, or resumed from its checkpoint by work.prepare) and
 /// analysed (or its analysis reused): what a thread of the threaded run and an MPI rank both
 /// run. `from` is the file of its source sample ("" for a state without a source).
-SampleResult prepare_and_analyse(const StudyOptions& o, const protocol::Recipe& rec,
+SampleResult prepare_and_analyze(const StudyOptions& o, const protocol::Recipe& rec,
                                  const Sample& s, const std::string& from, bool shared,
                                  const SampleWork& work) {
     const auto ts = std::chrono::steady_clock::now();
@@ -66,7 +66,7 @@ SampleResult prepare_and_analyse(const StudyOptions& o, const protocol::Recipe& 
         write_json_file(s.file + ".wall.json", {{"prepare_wall_s", prep_wall}});
     }
     if (!fs::exists(s.json)) {
-        nlohmann::json r = work.analyse(p);
+        nlohmann::json r = work.analyze(p);
         r["file"] = s.file;
         r["state"] = s.state;
         r["sample"] = s.sample;
@@ -221,7 +221,7 @@ void run_threads(StudyResults& st, const std::map<std::string, protocol::Recipe>
             }
             const Sample& s = st.samples[static_cast<std::size_t>(i)];
             try {
-                SampleResult r = prepare_and_analyse(o, recipes.at(s.state), s, source_file(st, s),
+                SampleResult r = prepare_and_analyze(o, recipes.at(s.state), s, source_file(st, s),
                                                      o.jobs > 1, work);
                 fmt::print(stderr, "paper: {} done ({}/{}), elapsed {}\n", s.label, ++finished,
                            st.samples.size(), elapsed());
@@ -307,7 +307,7 @@ void mpi_worker(int rank, const StudyOptions& o,
                 s.label = job.at("label").get<std::string>();
                 const auto rec = recipes.find(s.state);
                 if (rec == recipes.end()) throw std::runtime_error("unknown state " + s.state);
-                const SampleResult r = prepare_and_analyse(
+                const SampleResult r = prepare_and_analyze(
                     o, rec->second, s, job.at("from").get<std::string>(), true, work);
                 reply["ok"] = true;
                 reply["analysis"] = r.report;
@@ -362,7 +362,7 @@ void run_ranks(const MpiRanks& mpi, StudyResults& st,
                     const protocol::Recipe& rec = recipes.at(s.state);
                     const std::string from = source_file(st, s);
                     local = std::async(std::launch::async, [&o, &rec, &s, from, &work] {
-                        return prepare_and_analyse(o, rec, s, from, true, work);
+                        return prepare_and_analyze(o, rec, s, from, true, work);
                     });
                 } else {
                     const nlohmann::json job{{"task", i},

@@ -63,7 +63,7 @@ struct SampleWork {
                           const Sample& sample, const std::string& from, bool shared_screen)>
         prepare;
     /// The analysis of a finished packing (the study adds "file", "state" and "sample").
-    std::function<nlohmann::json(const Packing&)> analyse;
+    std::function<nlohmann::json(const Packing&)> analyze;
     /// A duration as the progress lines write it (the elapsed time in "done" messages).
     std::function<std::string(double seconds)> duration;
 };
