@@ -1,11 +1,15 @@
 // Recipes as data: every shipped recipe parses, and a bad recipe is refused with a message
 // naming the file, the line and the field.
 #include "protocol/recipe.hpp"
+#include "protocol/stage.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 using namespace granpack;
@@ -54,4 +58,176 @@ TEST(Recipe, ErrorsNameLineAndField) {
               std::string::npos);
     EXPECT_NE(error_of("name = \n").find("r.toml:1:"), std::string::npos);
     EXPECT_THROW(protocol::load_recipe("/no/such/recipe.toml"), protocol::RecipeError);
+}
+
+// The parameter table: every rule of the brief's ranges holds, and the JSON of the shipped
+// recipes is what checkpoints of earlier versions hold (the same keys and values).
+TEST(Parameters, JsonKeysAreTheCheckpointOnes) {
+    const nlohmann::json j = protocol::load_recipe("Z").params().to_json();
+    std::vector<std::string> keys;
+    for (const auto& [k, v] : j.items())
+        keys.push_back(k);
+    const std::vector<std::string> expected = {"I_max",
+                                               "P_kPa",
+                                               "cell_mass",
+                                               "check_interval",
+                                               "dt_factor",
+                                               "kappa",
+                                               "max_time",
+                                               "mu",
+                                               "n",
+                                               "nu",
+                                               "probe_time",
+                                               "seed",
+                                               "skin",
+                                               "state",
+                                               "tolerance_force",
+                                               "tolerance_kinetic",
+                                               "tolerance_moment",
+                                               "tolerance_stress",
+                                               "zeta"};
+    EXPECT_EQ(keys, expected);
+    EXPECT_EQ(j["mu"], "inf");
+    EXPECT_EQ(j["I_max"], 1e-3);
+    EXPECT_EQ(j["state"], "Z");
+    EXPECT_EQ(j["n"], 500);
+    EXPECT_EQ(j["seed"], 1u);
+    EXPECT_EQ(j["kappa"], protocol::glass_kappa(1.0));
+    EXPECT_EQ(j["tolerance_kinetic"], 1e-8);
+    // Typed values of the provenance give the same JSON.
+    EXPECT_EQ(protocol::to_json(protocol::load_recipe("Z").params().to_values()), j);
+}
+
+TEST(Parameters, RangesAreChecked) {
+    protocol::RecipeParams p;
+    auto bad = [&](const char* key, nlohmann::json v) {
+        try {
+            p.update({{key, v}}, "here");
+        } catch (const protocol::RecipeError& e) {
+            return std::string(e.what());
+        }
+        return std::string();
+    };
+    EXPECT_EQ(bad("dt_factor", 0.31), "here: field 'dt_factor': 0.31 is outside (0, 0.3]");
+    EXPECT_NE(bad("dt_factor", 0.0), "");
+    EXPECT_EQ(bad("dt_factor", 0.3), "");
+    EXPECT_NE(bad("skin", 0.0), "");
+    EXPECT_NE(bad("zeta", 1.01), "");
+    EXPECT_EQ(bad("zeta", 1.0), "");
+    EXPECT_NE(bad("mu", -0.1), "");
+    EXPECT_EQ(bad("mu", "inf"), "");
+    EXPECT_TRUE(std::isinf(p.mu));
+    EXPECT_NE(bad("P_kPa", "inf"), "");
+    EXPECT_NE(bad("P_kPa", 0.0), "");
+    EXPECT_NE(bad("kappa", "inf"), "");
+    EXPECT_NE(bad("kappa", -1.0), "");
+    EXPECT_NE(bad("n", 0), "");
+    EXPECT_NE(bad("n", 2.5), "");
+    EXPECT_NE(bad("check_interval", 0), "");
+    EXPECT_NE(bad("max_time", "inf"), "");
+    EXPECT_NE(bad("probe_time", -1.0), "");
+    EXPECT_EQ(bad("probe_time", 0.0), "");
+    EXPECT_EQ(bad("I_max", "inf"), "");
+    EXPECT_EQ(bad("I_max", -1.0), "");
+    EXPECT_NE(bad("I_max", 0.0), "");
+    EXPECT_NE(bad("state", 3), "");
+    EXPECT_EQ(bad("temperature", 3), "here: field 'temperature': unknown parameter");
+}
+
+// "Giving P resets kappa": in [parameters], in stage overrides, on the command line and in
+// Python all go through RecipeParams::update.
+TEST(Parameters, PressureResetsKappaUnlessGiven) {
+    protocol::RecipeParams p;
+    p.update({{"kappa", 5000.0}}, "x");
+    EXPECT_EQ(p.kappa_value(), 5000.0);
+    p.update({{"P_kPa", 100.0}}, "x");
+    EXPECT_EQ(p.kappa, 0.0);
+    EXPECT_EQ(p.kappa_value(), protocol::glass_kappa(100.0));
+    p.update({{"P_kPa", 1.0}, {"kappa", 7000.0}}, "x");
+    EXPECT_EQ(p.kappa_value(), 7000.0);
+}
+
+TEST(Parameters, EveryParameterHasAFlagOrIsTheState) {
+    for (const auto& d : protocol::parameter_table()) {
+        EXPECT_FALSE(d.doc.empty()) << d.name;
+        if (d.name != "state") {
+            EXPECT_EQ(d.flag.substr(0, 2), "--") << d.name;
+        }
+    }
+    // Today's spellings keep working.
+    for (const char* f : {"--mu", "--P", "--kappa", "--zeta", "--imax", "--dt-factor",
+                          "--cell-mass", "--max-time", "--threads", "--n", "--seed"}) {
+        bool found = false;
+        for (const auto& d : protocol::parameter_table())
+            found = found || d.flag == f;
+        EXPECT_TRUE(found) << f;
+    }
+}
+
+namespace {
+
+std::string read_text(const std::string& path) {
+    std::ifstream in(path);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+/// docs/NAME must equal the generated text; GRANPACK_UPDATE_DOCS=1 rewrites it.
+void check_doc(const std::string& name, const std::string& generated) {
+    const std::string path = std::string(GRANPACK_SOURCE_DIR) + "/docs/" + name;
+    if (std::getenv("GRANPACK_UPDATE_DOCS")) {
+        std::ofstream(path) << generated;
+        return;
+    }
+    EXPECT_EQ(read_text(path), generated)
+        << path << " is out of date: run GRANPACK_UPDATE_DOCS=1 build/tests/test_recipe";
+}
+
+} // namespace
+
+TEST(Docs, ParametersTableIsGenerated) {
+    check_doc(
+        "PARAMETERS.md",
+        "# Run parameters\n\n"
+        "Generated from `src/protocol/parameters.def` (the test `Docs.ParametersTableIsGenerated`"
+        " checks this file against it; `GRANPACK_UPDATE_DOCS=1 build/tests/test_recipe` "
+        "rewrites it). A recipe's `[parameters]` table, the options of `granpack prepare` "
+        "and the keywords of the Python `run_recipe`, `equilibrate` and `recipe_defaults` "
+        "are these. Accepted values are intervals; a closed end at inf accepts inf "
+        "itself (written `\"inf\"` in a recipe, `inf` on the command line). A stage may "
+        "override the parameters of the scopes it lists (docs/STAGES.md); giving `P_kPa` "
+        "without `kappa` resets `kappa` to the glass value at the new pressure. "
+        "Parameters carried to a source are the run-wide numerics that a source state "
+        "prepared for this run (C's A, B's D) takes from the run; the source keeps its "
+        "own material and loading.\n\n" +
+            protocol::parameters_markdown());
+}
+
+TEST(Docs, StagesTableIsGenerated) {
+    check_doc("STAGES.md",
+              "# Stage kinds\n\n"
+              "Generated from `src/protocol/stages/*.cpp` (the test `Docs.StagesTableIsGenerated` "
+              "checks this file against them). A recipe is a list of `[[stage]]` tables, each "
+              "with its `kind` and the fields below; all fields are reals. Adding a stage kind "
+              "is adding one file `src/protocol/stages/KIND.cpp`.\n\n" +
+                  protocol::stages_markdown());
+}
+
+TEST(Stages, RegistryHasEveryKindAndChecksFields) {
+    std::vector<std::string> names;
+    for (const auto* k : protocol::stage_registry())
+        names.push_back(k->name);
+    for (const char* k :
+         {"lattice", "melt", "grow", "to_md", "expand", "mix", "set", "equilibrate"})
+        EXPECT_NE(std::find(names.begin(), names.end(), k), names.end()) << k;
+    const std::string head = "name = \"x\"\n[[stage]]\nkind = \"lattice\"\n";
+    EXPECT_EQ(error_of(head + "phi = 0.9\n"), "r.toml:4: field 'phi': 0.9 is outside (0, 0.7405]");
+    EXPECT_EQ(error_of(head + "[[stage]]\nkind = \"set\"\nP_kPa = 3\n"),
+              "r.toml:6: field 'P_kPa': not a field of stage 'set'");
+    EXPECT_EQ(error_of(head + "[[stage]]\nkind = \"equilibrate\"\nzeta = 2\n"),
+              "r.toml:6: field 'zeta': 2 is outside [0, 1]");
+    EXPECT_EQ(error_of(head + "[[stage]]\nkind = \"equilibrate\"\nP_kPa = 3\nmu = \"inf\"\n"), "");
+    EXPECT_THROW(protocol::make_stage("melt", {{"q6", "x"}}, "py"), protocol::RecipeError);
+    EXPECT_EQ(protocol::make_stage("melt", {{"q6", 0.1}}, "py").fields["q6"], 0.1);
 }

@@ -57,7 +57,7 @@ json analyze(const Packing& p, const Options& opt) {
     j["nu"] = p.material.nu;
     j["pressure_kPa"] = p.pressure_kPa;
     j["pressure_target"] = p.pressure_target;
-    j["recipe"] = p.recipe;
+    j["recipe"] = p.history();
 
     const md::Stress s = md::stress(p);
     j["pressure"] = s.pressure();

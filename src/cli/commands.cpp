@@ -20,6 +20,7 @@
 #include <chrono>
 #include <filesystem>
 #include <limits>
+#include <map>
 #include <optional>
 
 namespace granpack::cli {
@@ -30,11 +31,8 @@ struct PrepareArgs {
     std::string state;
     std::string out;
     std::string from;
-    int n = 500;
-    std::uint64_t seed = 1;
-    std::optional<double> mu, P_kPa, kappa, zeta, I_max, dt_factor, cell_mass, max_time;
-    std::string mu_text;
-    int threads = 1;
+    /// Run parameters given on the command line, as typed (options made from the table).
+    std::map<std::string, std::string> parameters;
     double checkpoint_s = 60.0;
     bool fresh = false;
     bool quiet = false;
@@ -84,6 +82,26 @@ double parse_mu(const std::string& s) {
     }
 }
 
+/// A command-line value of a run parameter as the JSON a recipe would hold ("inf" stays a
+/// string: the table's check decides whether it is accepted).
+nlohmann::json parameter_value(const protocol::ParameterDef& d, const std::string& text) {
+    if (d.check.type == protocol::Check::Type::string) return text;
+    if (text == "inf" || text == "infinity") return text;
+    try {
+        std::size_t used = 0;
+        if (d.check.type == protocol::Check::Type::integer) {
+            const long long x = std::stoll(text, &used);
+            if (used == text.size()) return x;
+        } else {
+            const double x = std::stod(text, &used);
+            if (used == text.size()) return x;
+        }
+    } catch (const std::exception&) {
+    }
+    throw UsageError(d.flag + ": '" + text + "' is not " +
+                     (d.check.type == protocol::Check::Type::integer ? "an integer" : "a number"));
+}
+
 int run_prepare() {
     const auto& a = prepare_args;
     protocol::Recipe recipe;
@@ -94,25 +112,27 @@ int run_prepare() {
     } catch (const protocol::RecipeError& e) {
         throw UsageError(std::string("prepare: ") + e.what());
     }
+    nlohmann::json given = nlohmann::json::object();
+    for (const auto& d : protocol::parameter_table()) {
+        if (d.flag.empty() || prepare_cmd->count(d.flag) == 0) continue;
+        given[d.name] = parameter_value(d, a.parameters.at(d.name));
+        try {
+            protocol::RecipeParams probe;
+            d.set(probe, given[d.name], d.flag);
+        } catch (const protocol::RecipeError& e) {
+            throw UsageError(e.what());
+        }
+    }
     try {
-        fcc_cells_for(a.n);
+        params.update(given, "command line");
+    } catch (const protocol::RecipeError& e) {
+        throw UsageError(e.what());
+    }
+    try {
+        fcc_cells_for(params.n);
     } catch (const std::invalid_argument& e) {
         throw UsageError(std::string("--n: ") + e.what());
     }
-    params.n = a.n;
-    params.seed = a.seed;
-    if (!a.mu_text.empty()) params.mu = parse_mu(a.mu_text);
-    if (a.P_kPa) {
-        params.P_kPa = *a.P_kPa;
-        params.kappa = 0.0;
-    }
-    if (a.kappa) params.kappa = *a.kappa;
-    if (a.zeta) params.zeta = *a.zeta;
-    if (a.I_max) params.I_max = *a.I_max;
-    if (a.dt_factor) params.dt_factor = *a.dt_factor;
-    if (a.cell_mass) params.cell_mass = *a.cell_mass;
-    if (a.max_time) params.max_time = *a.max_time;
-    params.threads = a.threads;
     if (!a.from.empty() && recipe.source.empty())
         throw UsageError("--from: recipe " + recipe.name + " starts from a lattice, not a file");
     if (!a.from.empty() && !std::filesystem::exists(a.from))
@@ -344,24 +364,14 @@ void add_prepare(CLI::App& app) {
     prepare_cmd->add_option("--from", a.from,
                             "source packing for recipes built from another state (B, C, QS)");
     prepare_cmd->add_option("--out,-o", a.out, "output packing file (HDF5)")->required();
-    prepare_cmd->add_option("--n", a.n, "number of spheres, 4 k^3")->capture_default_str();
-    prepare_cmd->add_option("--seed", a.seed, "random seed")->capture_default_str();
-    prepare_cmd->add_option("--mu", a.mu_text, "friction coefficient (number or inf)");
-    prepare_cmd->add_option("--P", a.P_kPa, "pressure in kPa (sets kappa for glass)")
-        ->check(CLI::PositiveNumber);
-    prepare_cmd->add_option("--kappa", a.kappa, "stiffness number (overrides --P)")
-        ->check(CLI::PositiveNumber);
-    prepare_cmd->add_option("--zeta", a.zeta, "normal damping, fraction of critical")
-        ->check(CLI::NonNegativeNumber);
-    prepare_cmd->add_option("--imax", a.I_max, "strain-rate cap I_max (tau^-1; inf: none)")
-        ->check(CLI::PositiveNumber);
-    prepare_cmd->add_option("--dt-factor", a.dt_factor, "time-step safety factor")
-        ->check(CLI::Range(1e-4, 0.5));
-    prepare_cmd->add_option("--cell-mass", a.cell_mass, "cell mass M (default: total mass)")
-        ->check(CLI::PositiveNumber);
-    prepare_cmd->add_option("--max-time", a.max_time, "fail if not equilibrated after this (tau)")
-        ->check(CLI::PositiveNumber);
-    prepare_cmd->add_option("--threads", a.threads, "OpenMP threads")->check(CLI::Range(1, 256));
+    // One option per run parameter with a flag in protocol/parameters.def.
+    for (const auto& d : protocol::parameter_table()) {
+        if (d.flag.empty()) continue;
+        std::string help = d.doc + (d.unit.empty() ? "" : " (" + d.unit + ")");
+        if (!d.check.text().empty()) help += "; " + d.check.text();
+        help += "; default: the recipe's, else " + d.default_text;
+        prepare_cmd->add_option(d.flag, a.parameters[d.name], help);
+    }
     prepare_cmd->add_option("--checkpoint-every", a.checkpoint_s, "seconds between checkpoints")
         ->capture_default_str();
     prepare_cmd->add_flag("--fresh", a.fresh, "ignore an existing checkpoint");

@@ -193,7 +193,7 @@ SampleResult prepare_and_analyse(const protocol::Recipe& rec, const std::string&
     bool reuse = false;
     if (fs::exists(file)) {
         p = io::read_packing(file);
-        reuse = nlohmann::json::parse(p.parameters_json) == par.to_json();
+        reuse = protocol::same_parameters(p, par);
         if (!reuse) {
             fmt::print(stderr, "paper: {} was made with other parameters: preparing again\n", file);
             fs::remove(json);

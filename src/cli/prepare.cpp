@@ -13,16 +13,8 @@ namespace granpack::cli {
 protocol::RecipeParams source_params(const protocol::Recipe& source,
                                      const protocol::RecipeParams& params) {
     protocol::RecipeParams q = source.params();
-    q.n = params.n;
-    q.seed = params.seed;
-    q.dt_factor = params.dt_factor;
-    q.cell_mass = params.cell_mass;
-    q.skin = params.skin;
-    q.max_time = params.max_time;
-    q.probe_time = params.probe_time;
-    q.check_interval = params.check_interval;
-    q.threads = params.threads;
-    q.thresholds = params.thresholds;
+    for (const auto& d : protocol::parameter_table())
+        if (d.carried) d.copy(params, q);
     return q;
 }
 
@@ -51,7 +43,7 @@ Packing prepare_to_file(const protocol::Recipe& recipe, const protocol::RecipePa
             throw UsageError(std::string("checkpoint: ") + e.what() +
                              " (use --fresh to ignore it)");
         }
-        if (nlohmann::json::parse(p.parameters_json) != params.to_json()) {
+        if (!protocol::same_parameters(p, params)) {
             if (!options.replace_stale)
                 throw UsageError("checkpoint " + ckpt +
                                  " was made with other parameters; use --fresh to start over");
@@ -89,9 +81,8 @@ Packing prepare_to_file(const protocol::Recipe& recipe, const protocol::RecipePa
         if (p.progress.stage == 0 && p.steps == 0)
             throw UsageError("--from: " + src + " holds no prepared packing");
         p.progress = {};
-        p.recipe += "; then recipe " + recipe.name + " (" + recipe.origin + ") from " + src;
     }
-    if (!resumed) p.parameters_json = params.to_json().dump();
+    if (!resumed) p.provenance.parameters = params.to_values();
 
     ProgressLine bar(options.shared_screen ? 30.0 : 10.0, options.shared_screen);
     protocol::Hooks hooks;

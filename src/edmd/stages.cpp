@@ -78,8 +78,6 @@ MeltResult melt(Packing& p, const MeltOptions& o) {
             break;
     }
     res.time = sim.time();
-    p.recipe += " | edmd melt: " + std::to_string(res.collisions_per_sphere) +
-                " coll/sphere, Q6 = " + std::to_string(res.q6);
     return res;
 }
 
@@ -94,7 +92,6 @@ MixResult mix(Packing& p, double collisions_per_sphere, std::uint64_t seed) {
     sim.advance(kInf, collisions_for(collisions_per_sphere, p.size()));
     res.run = window(before, sim.stats(), p.size());
     sim.write_to(p);
-    p.recipe += " | edmd mix: " + std::to_string(res.run.collisions_per_sphere) + " coll/sphere";
     return res;
 }
 
@@ -189,8 +186,6 @@ GrowResult grow(Packing& p, const GrowOptions& o) {
     if (v_end > 0.0)
         for (auto& v : p.v)
             v *= v0 / v_end;
-    p.recipe += " | edmd grow (LS gamma=" + std::to_string(o.gamma) +
-                "): Phi = " + std::to_string(res.phi) + (res.jammed ? " jammed" : "");
     return res;
 }
 

@@ -2,6 +2,7 @@
 // geometry/ owns the periodic cell, the packing state record and lattices.
 // It may call nothing else in granpack.
 #include "geometry/cell.hpp"
+#include "geometry/provenance.hpp"
 
 #include <cstdint>
 #include <limits>
@@ -58,12 +59,16 @@ struct Packing {
     double pressure_target = 1.0; ///< Sigma, isotropic, units of P (always 1 in reduced units)
     double pressure_kPa = 10.0;   ///< the physical P this packing stands for (metadata)
     std::uint64_t seed = 0;
-    std::string recipe;      ///< human-readable history of the stages that made it
+    /// Where the packing began, set once by whatever made it (a lattice, an import, Python);
+    /// the stages that followed are in `provenance`, and history() reads both.
+    std::string recipe;
     double time = 0.0;       ///< simulated time, tau
     std::uint64_t steps = 0; ///< MD steps done so far
     RecipeProgress progress;
-    std::string parameters_json = "{}"; ///< every parameter of the recipe that made it (JSON)
-    std::string stage_log = "[]";       ///< what each stage measured (JSON array)
+    Provenance provenance; ///< parameters and stage records of the recipes that made it
+
+    /// Readable history of how the packing was made (origin, then one clause per stage).
+    std::string history() const { return granpack::history(recipe, provenance); }
 
     std::size_t size() const { return r.size(); }
     /// Mass of sphere i: density chosen so that a sphere of diameter 1 has mass 1.

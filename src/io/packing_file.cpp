@@ -3,16 +3,20 @@
 #include "granpack/version.hpp"
 
 #include <hdf5.h>
+#include <nlohmann/json.hpp>
 
 #include <cstdio>
 #include <filesystem>
+#include <map>
+#include <variant>
 #include <vector>
 
 namespace granpack::io {
 
 namespace {
 
-constexpr int kFormatVersion = 1;
+// 2: provenance as typed data in /provenance (1: JSON strings in root attributes).
+constexpr int kFormatVersion = 2;
 
 /// Closes an HDF5 handle on scope exit.
 struct Handle {
@@ -89,6 +93,45 @@ class Writer {
         Handle space(H5Screate(H5S_SCALAR), H5Sclose);
         Handle a(H5Acreate2(where, name, type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
         if (a < 0 || H5Awrite(a, type, s.c_str()) < 0) fail(name);
+    }
+    void attr_bool(hid_t where, const char* name, bool b) {
+        // An enum FALSE/TRUE on int8, as h5py writes numpy booleans (it reads them back so).
+        Handle type(H5Tenum_create(H5T_NATIVE_INT8), H5Tclose);
+        const signed char f = 0, t = 1;
+        H5Tenum_insert(type, "FALSE", &f);
+        H5Tenum_insert(type, "TRUE", &t);
+        const signed char x = b ? 1 : 0;
+        attr_raw(where, name, type, &x);
+    }
+    void attr(hid_t where, const char* name, const std::vector<double>& v) {
+        const hsize_t n = v.size();
+        Handle space(n ? H5Screate_simple(1, &n, nullptr) : H5Screate(H5S_NULL), H5Sclose);
+        Handle a(H5Acreate2(where, name, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT),
+                 H5Aclose);
+        if (a < 0 || (n && H5Awrite(a, H5T_NATIVE_DOUBLE, v.data()) < 0)) fail(name);
+    }
+    /// One typed attribute per provenance value.
+    void value(hid_t where, const NamedValue& nv) {
+        const char* name = nv.name.c_str();
+        std::visit(
+            [&](const auto& x) {
+                using T = std::decay_t<decltype(x)>;
+                if constexpr (std::is_same_v<T, bool>)
+                    attr_bool(where, name, x);
+                else if constexpr (std::is_same_v<T, std::int64_t>)
+                    attr_i64(where, name, x);
+                else if constexpr (std::is_same_v<T, std::uint64_t>)
+                    attr_u64(where, name, x);
+                else
+                    attr(where, name, x);
+            },
+            nv.value);
+    }
+    hid_t subgroup(hid_t parent, const std::string& name) {
+        hid_t g = H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, gcpl_, H5P_DEFAULT);
+        if (g < 0) fail(name.c_str());
+        groups_.push_back(g);
+        return g;
     }
     hid_t root() const { return file_; }
 
@@ -183,6 +226,68 @@ class Reader {
     [[noreturn]] void fail(const std::string& field, const std::string& why) const {
         throw FileError(path_ + ": field '" + field + "': " + why);
     }
+    /// Every attribute of group `obj` as a typed value, by name.
+    std::vector<NamedValue> values(const std::string& obj) const {
+        if (!has_path(obj.c_str())) fail(obj, "missing group");
+        std::vector<std::string> names;
+        hsize_t idx = 0;
+        H5Aiterate_by_name(
+            file_, obj.c_str(), H5_INDEX_NAME, H5_ITER_INC, &idx,
+            [](hid_t, const char* name, const H5A_info_t*, void* out) -> herr_t {
+                static_cast<std::vector<std::string>*>(out)->push_back(name);
+                return 0;
+            },
+            &names, H5P_DEFAULT);
+        std::vector<NamedValue> out;
+        for (const auto& n : names)
+            out.push_back({n, value(obj, n)});
+        return out;
+    }
+    ProvenanceValue value(const std::string& obj, const std::string& name) const {
+        const std::string field = obj + "@" + name;
+        Handle a(open_attr(obj.c_str(), name.c_str()), H5Aclose);
+        Handle type(H5Aget_type(a), H5Tclose);
+        Handle space(H5Aget_space(a), H5Sclose);
+        const H5S_class_t shape = H5Sget_simple_extent_type(space);
+        switch (H5Tget_class(type)) {
+        case H5T_STRING:
+            return attr_string(obj.c_str(), name.c_str());
+        case H5T_ENUM: {
+            signed char x = 0;
+            if (H5Aread(a, H5T_NATIVE_SCHAR, &x) < 0) fail(field, "cannot read");
+            return x != 0;
+        }
+        case H5T_INTEGER:
+            if (H5Tget_sign(type) == H5T_SGN_NONE) {
+                unsigned long long x = 0;
+                if (H5Aread(a, H5T_NATIVE_ULLONG, &x) < 0) fail(field, "cannot read");
+                return static_cast<std::uint64_t>(x);
+            } else {
+                long long x = 0;
+                if (H5Aread(a, H5T_NATIVE_LLONG, &x) < 0) fail(field, "cannot read");
+                return static_cast<std::int64_t>(x);
+            }
+        case H5T_FLOAT: {
+            if (shape == H5S_SCALAR) {
+                double x = 0.0;
+                if (H5Aread(a, H5T_NATIVE_DOUBLE, &x) < 0) fail(field, "cannot read");
+                return x;
+            }
+            std::vector<double> v;
+            if (shape == H5S_SIMPLE) {
+                v.resize(static_cast<std::size_t>(H5Sget_simple_extent_npoints(space)));
+                if (!v.empty() && H5Aread(a, H5T_NATIVE_DOUBLE, v.data()) < 0)
+                    fail(field, "cannot read");
+            }
+            return v;
+        }
+        default:
+            fail(field, "is not a string, flag, integer or real");
+        }
+    }
+    bool has_attr(const char* obj, const char* name) const {
+        return H5Aexists_by_name(file_, obj, name, H5P_DEFAULT) > 0;
+    }
 
   private:
     bool has_path(const char* name) const {
@@ -207,6 +312,84 @@ class Reader {
     hid_t file_ = -1;
 };
 
+/// A JSON value of a format-1 file as a typed value: nested objects and arrays of objects
+/// become flat names (run.time -> run_time, intervals[k].phi_lo -> intervals_phi_lo[k]).
+void flatten(const std::string& name, const nlohmann::json& v, std::vector<NamedValue>& out) {
+    if (v.is_boolean()) {
+        out.push_back({name, v.get<bool>()});
+    } else if (v.is_number_unsigned()) {
+        out.push_back({name, v.get<std::uint64_t>()});
+    } else if (v.is_number_integer()) {
+        out.push_back({name, v.get<std::int64_t>()});
+    } else if (v.is_number()) {
+        out.push_back({name, v.get<double>()});
+    } else if (v.is_string()) {
+        out.push_back({name, v.get<std::string>()});
+    } else if (v.is_object()) {
+        for (const auto& [k, x] : v.items())
+            flatten(name.empty() ? k : name + "_" + k, x, out);
+    } else if (v.is_array()) {
+        std::map<std::string, std::vector<double>> columns;
+        std::vector<double> plain;
+        for (const auto& e : v) {
+            if (e.is_object()) {
+                for (const auto& [k, x] : e.items())
+                    if (x.is_number() || x.is_boolean())
+                        columns[k].push_back(x.is_boolean() ? (x.get<bool>() ? 1.0 : 0.0)
+                                                            : x.get<double>());
+            } else if (e.is_number()) {
+                plain.push_back(e.get<double>());
+            }
+        }
+        if (columns.empty()) out.push_back({name, plain});
+        for (auto& [k, c] : columns)
+            out.push_back({name + "_" + k, std::move(c)});
+    }
+}
+
+void read_provenance(const Reader& rd, Packing& p) {
+    p.recipe = rd.attr_string("provenance", "origin");
+    p.provenance.parameters = rd.values("provenance/parameters");
+    const long long count = rd.attr_i64("provenance/stages", "count");
+    for (long long k = 0; k < count; ++k) {
+        const std::string g = "provenance/stages/" + std::to_string(k);
+        StageRecord r;
+        r.recipe = rd.attr_string(g.c_str(), "recipe");
+        r.index = static_cast<int>(rd.attr_i64(g.c_str(), "index"));
+        r.kind = rd.attr_string(g.c_str(), "kind");
+        for (auto& nv : rd.values(g))
+            if (nv.name != "recipe" && nv.name != "index" && nv.name != "kind")
+                r.values.push_back(std::move(nv));
+        p.provenance.stages.push_back(std::move(r));
+    }
+}
+
+/// Format 1: the history as text in @recipe, parameters and stage log as JSON strings.
+void read_provenance_v1(const Reader& rd, const std::string& path, Packing& p) {
+    p.recipe = rd.attr_string("/", "recipe");
+    nlohmann::json params, log;
+    try {
+        params = nlohmann::json::parse(rd.attr_string("/", "parameters"));
+        log = nlohmann::json::parse(rd.attr_string("/", "stage_log"));
+    } catch (const nlohmann::json::parse_error& e) {
+        throw FileError(path + ": field '@parameters' or '@stage_log': not JSON: " + e.what());
+    }
+    if (params.is_object())
+        for (const auto& [k, v] : params.items())
+            flatten(k, v, p.provenance.parameters);
+    if (log.is_array())
+        for (const auto& e : log) {
+            StageRecord r;
+            r.index = e.value("stage", 0);
+            r.kind = e.value("kind", std::string());
+            nlohmann::json rest = e;
+            rest.erase("stage");
+            rest.erase("kind");
+            flatten("", rest, r.values);
+            p.provenance.stages.push_back(std::move(r));
+        }
+}
+
 } // namespace
 
 void write_packing(const std::string& path, const Packing& p) {
@@ -219,9 +402,8 @@ void write_packing(const std::string& path, const Packing& p) {
         w.attr_i64(root, "format_version", kFormatVersion);
         w.attr(root, "granpack_version", std::string(granpack::version));
         w.attr_u64(root, "seed", p.seed);
-        w.attr(root, "recipe", p.recipe);
-        w.attr(root, "parameters", p.parameters_json);
-        w.attr(root, "stage_log", p.stage_log);
+        // The readable history, for people looking at the file; not read back.
+        w.attr(root, "recipe", p.history());
         w.attr(root, "time", p.time);
         w.attr_u64(root, "steps", p.steps);
 
@@ -266,6 +448,26 @@ void write_packing(const std::string& path, const Packing& p) {
         w.attr_i64(prog, "stage", p.progress.stage);
         w.attr_u64(prog, "stage_steps", p.progress.stage_steps);
         w.attr_i64(prog, "probe_start", p.progress.probe_start);
+
+        const hid_t prov = w.group("provenance");
+        w.attr(prov, "origin", p.recipe);
+        const hid_t params = w.subgroup(prov, "parameters");
+        for (const auto& nv : p.provenance.parameters)
+            w.value(params, nv);
+        const hid_t stages = w.subgroup(prov, "stages");
+        w.attr_i64(stages, "count", static_cast<long long>(p.provenance.stages.size()));
+        for (std::size_t k = 0; k < p.provenance.stages.size(); ++k) {
+            const StageRecord& r = p.provenance.stages[k];
+            const hid_t g = w.subgroup(stages, std::to_string(k));
+            w.attr(g, "recipe", r.recipe);
+            w.attr_i64(g, "index", r.index);
+            w.attr(g, "kind", r.kind);
+            for (const auto& nv : r.values) {
+                if (nv.name == "recipe" || nv.name == "index" || nv.name == "kind")
+                    throw FileError(path + ": stage record field '" + nv.name + "' is reserved");
+                w.value(g, nv);
+            }
+        }
         w.close_groups();
     }
     std::error_code ec;
@@ -290,9 +492,10 @@ Packing read_packing(const std::string& path) {
                 "is " + std::to_string(ver) + ", newer than this granpack reads");
     Packing p;
     p.seed = rd.attr_u64("/", "seed");
-    p.recipe = rd.attr_string("/", "recipe");
-    p.parameters_json = rd.attr_string("/", "parameters");
-    p.stage_log = rd.attr_string("/", "stage_log");
+    if (ver >= 2)
+        read_provenance(rd, p);
+    else
+        read_provenance_v1(rd, path, p);
     p.time = rd.attr("/", "time");
     p.steps = rd.attr_u64("/", "steps");
     hsize_t rows = 0;

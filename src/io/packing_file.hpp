@@ -1,6 +1,6 @@
 #pragma once
-// io/ owns files: the HDF5 packing file (docs/FORMAT.md) and, later, other formats. It reads
-// and writes Packings and never decides physics. It may call geometry/.
+// io/ owns files: the HDF5 packing file here (docs/FORMAT.md), the exchange formats in
+// formats.hpp. It reads and writes Packings and never decides physics. It may call geometry/.
 #include "geometry/packing.hpp"
 
 #include <stdexcept>
@@ -17,7 +17,8 @@ struct FileError : std::runtime_error {
 /// file is never left half-written.
 void write_packing(const std::string& path, const Packing& p);
 
-/// Read a packing written by write_packing; throws FileError naming file and field.
+/// Read a packing written by write_packing (format 2, or format 1 with its provenance in JSON
+/// strings, converted to typed values); throws FileError naming file and field.
 Packing read_packing(const std::string& path);
 
 } // namespace granpack::io

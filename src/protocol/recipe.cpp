@@ -1,9 +1,8 @@
 #include "protocol/recipe.hpp"
 
-#include "edmd/stages.hpp"
-#include "geometry/lattice.hpp"
 #include "md/engine.hpp"
 #include "protocol/builtin_recipes.hpp"
+#include "protocol/stage.hpp"
 
 #include <toml++/toml.h>
 
@@ -12,8 +11,6 @@
 #include <deque>
 #include <fstream>
 #include <limits>
-#include <map>
-#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -24,29 +21,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) {
     return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-std::string fmt_double(double x) {
-    std::ostringstream s;
-    s << x;
-    return s.str();
-}
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-/// A number that may be written "inf" (friction, strain-rate cap).
-double as_number(const nlohmann::json& v, const std::string& where) {
-    if (v.is_number()) return v.get<double>();
-    if (v.is_string()) {
-        const std::string s = v.get<std::string>();
-        if (s == "inf" || s == "infinity") return kInf;
-    }
-    throw RecipeError(where + ": expected a number or \"inf\", got " + v.dump());
-}
-
-nlohmann::json number_json(double x) {
-    if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-    return x;
 }
 
 /// Estimated wall seconds until the worst criterion reaches its threshold, from the slope of
@@ -72,32 +46,17 @@ class EtaEstimator {
     std::deque<Point> hist_;
 };
 
-/// The fields each stage kind accepts (anything else in a recipe is an error).
-const std::map<std::string, std::set<std::string>>& stage_fields() {
-    static const std::map<std::string, std::set<std::string>> f = {
-        {"lattice", {"phi", "kT"}},
-        {"melt", {"q6", "dc", "min_collisions", "max_collisions"}},
-        {"grow", {"phi", "gamma", "max_pressure"}},
-        {"to_md", {}},
-        {"expand", {"lambda", "kT"}},
-        {"mix", {"collisions"}},
-        {"set", {"mu", "zeta", "nu"}},
-        {"equilibrate", {"mu", "zeta", "nu", "P_kPa", "kappa", "I_max", "max_time"}},
-    };
-    return f;
-}
-
-nlohmann::json to_json(const toml::node& node) {
+nlohmann::json from_toml(const toml::node& node) {
     if (auto t = node.as_table()) {
         nlohmann::json j = nlohmann::json::object();
         for (const auto& [k, v] : *t)
-            j[std::string(k.str())] = to_json(v);
+            j[std::string(k.str())] = from_toml(v);
         return j;
     }
     if (auto a = node.as_array()) {
         nlohmann::json j = nlohmann::json::array();
         for (const auto& v : *a)
-            j.push_back(to_json(v));
+            j.push_back(from_toml(v));
         return j;
     }
     if (auto v = node.as_integer()) return v->get();
@@ -108,75 +67,6 @@ nlohmann::json to_json(const toml::node& node) {
 }
 
 } // namespace
-
-double glass_kappa(double P_kPa, double nu) {
-    const double Et = 70e9 / (1.0 - nu * nu);
-    return std::pow(Et / (P_kPa * 1e3), 2.0 / 3.0);
-}
-
-double RecipeParams::kappa_value() const {
-    return kappa > 0.0 ? kappa : glass_kappa(P_kPa, nu);
-}
-
-nlohmann::json RecipeParams::to_json() const {
-    return {{"state", state},
-            {"n", n},
-            {"seed", seed},
-            {"mu", number_json(mu)},
-            {"P_kPa", P_kPa},
-            {"kappa", kappa_value()},
-            {"nu", nu},
-            {"zeta", zeta},
-            {"I_max", number_json(I_max)},
-            {"dt_factor", dt_factor},
-            {"cell_mass", cell_mass},
-            {"skin", skin},
-            {"max_time", max_time},
-            {"probe_time", probe_time},
-            {"check_interval", check_interval},
-            {"tolerance_force", thresholds.force},
-            {"tolerance_moment", thresholds.moment},
-            {"tolerance_stress", thresholds.stress},
-            {"tolerance_kinetic", thresholds.kinetic}};
-}
-
-void RecipeParams::update(const nlohmann::json& j, const std::string& where) {
-    const std::map<std::string, double*> numbers = {{"mu", &mu},
-                                                    {"P_kPa", &P_kPa},
-                                                    {"kappa", &kappa},
-                                                    {"nu", &nu},
-                                                    {"zeta", &zeta},
-                                                    {"I_max", &I_max},
-                                                    {"dt_factor", &dt_factor},
-                                                    {"cell_mass", &cell_mass},
-                                                    {"skin", &skin},
-                                                    {"max_time", &max_time},
-                                                    {"probe_time", &probe_time},
-                                                    {"tolerance_force", &thresholds.force},
-                                                    {"tolerance_moment", &thresholds.moment},
-                                                    {"tolerance_stress", &thresholds.stress},
-                                                    {"tolerance_kinetic", &thresholds.kinetic}};
-    for (const auto& [key, value] : j.items()) {
-        const std::string at = where + ": field '" + key + "'";
-        if (auto it = numbers.find(key); it != numbers.end()) {
-            *it->second = as_number(value, at);
-        } else if (key == "n" || key == "check_interval") {
-            if (!value.is_number_integer()) throw RecipeError(at + ": expected an integer");
-            (key == "n" ? n : check_interval) = value.get<int>();
-        } else if (key == "seed") {
-            if (!value.is_number_integer()) throw RecipeError(at + ": expected an integer");
-            seed = value.get<std::uint64_t>();
-        } else if (key == "state") {
-            state = value.get<std::string>();
-        } else {
-            throw RecipeError(at + ": unknown parameter");
-        }
-    }
-    if (n <= 0) throw RecipeError(where + ": field 'n': must be positive");
-    if (!(P_kPa > 0.0)) throw RecipeError(where + ": field 'P_kPa': must be positive");
-    if (!(mu >= 0.0)) throw RecipeError(where + ": field 'mu': must be >= 0");
-    if (!(zeta >= 0.0)) throw RecipeError(where + ": field 'zeta': must be >= 0");
-}
 
 RecipeParams Recipe::params() const {
     RecipeParams p;
@@ -227,10 +117,10 @@ Recipe parse_recipe(const std::string& text, const std::string& origin) {
             if (!v.is_table()) throw RecipeError(where(v, key) + ": expected a table");
             for (const auto& [pk, pv] : *v.as_table()) {
                 RecipeParams probe;
-                probe.update({{std::string(pk.str()), to_json(pv)}},
+                probe.update({{std::string(pk.str()), from_toml(pv)}},
                              origin + ":" + std::to_string(line_of(pv)));
             }
-            r.parameters = to_json(v);
+            r.parameters = from_toml(v);
         } else if (key == "stage") {
             if (!v.is_array_of_tables())
                 throw RecipeError(where(v, key) + ": expected [[stage]] tables");
@@ -243,22 +133,12 @@ Recipe parse_recipe(const std::string& text, const std::string& origin) {
                     throw RecipeError(origin + ":" + std::to_string(st.line) +
                                       ": stage without a 'kind' string");
                 st.kind = *kind->value<std::string>();
-                const auto known = stage_fields().find(st.kind);
-                if (known == stage_fields().end()) {
-                    std::string kinds;
-                    for (const auto& [name, _] : stage_fields())
-                        kinds += " " + name;
-                    throw RecipeError(where(*kind, "kind") + ": unknown stage '" + st.kind +
-                                      "' (known:" + kinds + ")");
-                }
+                const StageKind& sk = stage_kind(st.kind, where(*kind, "kind"));
                 for (const auto& [fk, fv] : t) {
                     const std::string field(fk.str());
                     if (field == "kind") continue;
-                    if (!known->second.count(field))
-                        throw RecipeError(where(fv, field) + ": not a field of stage '" + st.kind +
-                                          "'");
-                    st.fields[field] = to_json(fv);
-                    as_number(st.fields[field], where(fv, field));
+                    st.fields[field] = from_toml(fv);
+                    check_stage_field(sk, field, st.fields[field], where(fv, field));
                 }
                 r.stages.push_back(st);
             }
@@ -314,7 +194,7 @@ RecipeResult equilibrate(const RecipeParams& params, Packing& p, const Hooks& ho
         engine.run(interval);
         p.progress.stage_steps += interval;
         engine.sync_contacts();
-        res.report = md::check_equilibrium(p, params.thresholds);
+        res.report = md::check_equilibrium(p, params.thresholds());
         const bool met = res.report.all_met();
         // Static criteria: forces, moments, stress. The kinetic one alone can be held up by
         // a rattler that flies or spins freely in its cage (nothing damps a free rotation).
@@ -376,180 +256,38 @@ RecipeResult equilibrate(const RecipeParams& params, Packing& p, const Hooks& ho
     return res;
 }
 
-namespace {
-
-double field(const StageSpec& s, const char* key, double fallback) {
-    return s.fields.contains(key) ? as_number(s.fields[key], s.kind + "." + key) : fallback;
-}
-
-void log_stage(Packing& p, nlohmann::json entry) {
-    nlohmann::json log = nlohmann::json::parse(p.stage_log);
-    log.push_back(std::move(entry));
-    p.stage_log = log.dump();
-}
-
-nlohmann::json window_json(const edmd::Window& w) {
-    return {{"collisions_per_sphere", w.collisions_per_sphere},
-            {"time", w.time},
-            {"reduced_pressure", w.reduced_pressure},
-            {"mean_free_time", w.mean_free_time}};
-}
-
-/// Material and loading for the stages that change them: stage fields over run parameters.
-RecipeParams stage_params(const StageSpec& s, const RecipeParams& run) {
-    RecipeParams q = run;
-    q.mu = field(s, "mu", run.mu);
-    q.zeta = field(s, "zeta", run.zeta);
-    q.nu = field(s, "nu", run.nu);
-    q.I_max = field(s, "I_max", run.I_max);
-    q.max_time = field(s, "max_time", run.max_time);
-    if (s.fields.contains("P_kPa")) {
-        q.P_kPa = field(s, "P_kPa", run.P_kPa);
-        q.kappa = 0.0; // from the new pressure, unless given too
-    }
-    q.kappa = field(s, "kappa", q.kappa);
-    return q;
-}
-
-void set_material(Packing& p, const RecipeParams& q) {
-    p.material.mu = q.mu;
-    p.material.zeta = q.zeta;
-    p.material.nu = q.nu;
-    p.material.kappa = q.kappa_value();
-    p.pressure_kPa = q.P_kPa;
-    p.pressure_target = 1.0;
-    // A lower friction applies at once (SPEC 2): project T onto the new Coulomb circle.
-    if (std::isfinite(q.mu))
-        for (auto& c : p.contacts) {
-            const double Tmax = q.mu * c.N;
-            const double T = c.T.norm();
-            if (T > Tmax) c.T *= T > 0.0 ? Tmax / T : 0.0;
-        }
-}
-
-} // namespace
-
 RecipeResult run_recipe(const Recipe& recipe, const RecipeParams& params, Packing& p,
                         const Hooks& hooks) {
     const auto t0 = Clock::now();
     RecipeResult res;
     const std::uint64_t steps0 = p.steps;
     bool equilibrated = false;
-    auto note = [&](const std::string& s) {
-        p.recipe += "; " + s;
-        if (hooks.note) hooks.note(s);
-    };
     while (p.progress.stage < static_cast<int>(recipe.stages.size())) {
         const StageSpec& s = recipe.stages[p.progress.stage];
         const auto ts = Clock::now();
-        nlohmann::json entry = {{"stage", p.progress.stage}, {"kind", s.kind}};
-        if (s.kind == "lattice") {
-            const int k = fcc_cells_for(params.n);
-            const double phi = field(s, "phi", 0.45);
-            const double kT = field(s, "kT", 1.0);
-            const std::string parameters = p.parameters_json;
-            p = fcc_lattice(k, phi, kT, params.seed);
-            p.parameters_json = parameters;
-            p.material.kappa = params.kappa_value();
-            p.material.nu = params.nu;
-            p.pressure_kPa = params.P_kPa;
-            p.recipe = "recipe " + recipe.name + " (" + recipe.origin +
-                       "): lattice fcc n=" + std::to_string(params.n) + " phi=" + fmt_double(phi) +
-                       " seed=" + std::to_string(params.seed);
-            entry["phi"] = phi;
-        } else if (s.kind == "melt") {
-            edmd::MeltOptions mo;
-            // The global Q6 of a liquid is not 0 but ~ 1/sqrt(bonds) (~4 n bonds at d_c = 1.4,
-            // Phi = 0.45): small samples stop at three times that noise level.
-            mo.q6_liquid = std::max(field(s, "q6", mo.q6_liquid),
-                                    3.0 / std::sqrt(4.0 * static_cast<double>(p.size())));
-            mo.bond_cutoff = field(s, "dc", mo.bond_cutoff);
-            // At least this many collisions per sphere, whatever Q6 says: a small sample's Q6
-            // can dip to the noise level while crystalline patches survive and regrow.
-            mo.min_collisions_per_sphere = field(s, "min_collisions", 50.0);
-            mo.max_collisions_per_sphere = field(s, "max_collisions", mo.max_collisions_per_sphere);
-            const edmd::MeltResult m = edmd::melt(p, mo);
-            if (!m.melted)
-                throw std::runtime_error("melt: global Q6 still " + fmt_double(m.q6) + " after " +
-                                         fmt_double(m.collisions_per_sphere) +
-                                         " collisions per sphere");
-            entry.update({{"q6_initial", m.q6_initial},
-                          {"q6", m.q6},
-                          {"collisions_per_sphere", m.collisions_per_sphere},
-                          {"reduced_pressure", m.last.reduced_pressure}});
-            note("melt (event-driven hard spheres): Q6 " + fmt_double(m.q6_initial) + " -> " +
-                 fmt_double(m.q6) + " after " + fmt_double(m.collisions_per_sphere) +
-                 " collisions per sphere");
-        } else if (s.kind == "grow") {
-            edmd::GrowOptions go;
-            go.target_phi = field(s, "phi", go.target_phi);
-            go.gamma = field(s, "gamma", go.gamma);
-            go.max_reduced_pressure = field(s, "max_pressure", go.max_reduced_pressure);
-            go.record_history = false;
-            const edmd::GrowResult g = edmd::grow(p, go);
-            nlohmann::json iv = nlohmann::json::array();
-            std::string counts;
-            for (const auto& x : g.intervals) {
-                iv.push_back({{"phi_lo", x.phi_lo},
-                              {"phi_hi", x.phi_hi},
-                              {"complete", x.complete},
-                              {"collisions_per_sphere", x.collisions_per_sphere}});
-                counts += " [" + fmt_double(x.phi_lo) + "," + fmt_double(x.phi_hi) +
-                          "]: " + fmt_double(x.collisions_per_sphere);
-            }
-            entry.update({{"phi", g.phi},
-                          {"jammed", g.jammed},
-                          {"reduced_pressure", g.reduced_pressure},
-                          {"collisions_per_sphere", g.collisions_per_sphere},
-                          {"intervals", iv}});
-            note("grow (Lubachevsky-Stillinger, gamma=" + fmt_double(go.gamma) +
-                 ") to Phi=" + fmt_double(g.phi) + "; collisions per sphere" + counts);
-        } else if (s.kind == "to_md") {
-            edmd::to_md(p);
-            note("v=0");
-        } else if (s.kind == "expand") {
-            const double lambda = field(s, "lambda", 1.005);
-            edmd::from_md(p, lambda, field(s, "kT", 1.0), params.seed);
-            entry["lambda"] = lambda;
-            note("expand x" + fmt_double(lambda) + ", Maxwell velocities");
-        } else if (s.kind == "mix") {
-            const double c = field(s, "collisions", 50.0);
-            const edmd::MixResult m = edmd::mix(p, c, params.seed);
-            entry["run"] = window_json(m.run);
-            note("mix " + fmt_double(c) + " collisions per sphere");
-        } else if (s.kind == "set") {
-            const RecipeParams q = stage_params(s, params);
-            set_material(p, q);
-            note("set mu=" + fmt_double(q.mu) + " zeta=" + fmt_double(q.zeta));
-        } else if (s.kind == "equilibrate") {
-            const RecipeParams q = stage_params(s, params);
-            if (p.progress.stage_steps == 0) set_material(p, q);
-            const RecipeResult r = equilibrate(q, p, hooks);
-            res.report = r.report;
-            res.max_strain_rate = std::max(res.max_strain_rate, r.max_strain_rate);
-            equilibrated = true;
-            entry.update({{"P_kPa", q.P_kPa},
-                          {"kappa", q.kappa_value()},
-                          {"mu", number_json(q.mu)},
-                          {"I_max", number_json(q.I_max)},
-                          {"zeta", q.zeta},
-                          {"md_steps", p.progress.stage_steps},
-                          {"time", p.time},
-                          {"phi", p.phi()}});
-            note("MD mu=" + fmt_double(q.mu) + " kappa=" + fmt_double(q.kappa_value()) +
-                 " zeta=" + fmt_double(q.zeta) + " I_max=" + fmt_double(q.I_max) +
-                 " to equilibrium at Phi=" + fmt_double(p.phi()));
-        }
+        const StageKind& kind = stage_kind(s.kind, recipe.origin);
+        // The stage's overrides of run parameters (material, loading), over the run's.
+        RecipeParams q = params;
+        nlohmann::json overrides = nlohmann::json::object();
+        for (const auto& [key, value] : s.fields.items())
+            if (!kind.find(key)) overrides[key] = value;
+        q.update(overrides, recipe.origin + ":" + std::to_string(s.line));
+        const StageContext ctx{kind, s, recipe, params, q, hooks, res, equilibrated};
+        StageRecord record{recipe.name, p.progress.stage, s.kind, kind.apply(ctx, p)};
+        if (hooks.note) hooks.note(to_text(record));
         // Wall time goes to the notes, not to the file: equal states give equal files.
-        if (hooks.note && seconds_since(ts) > 1.0)
-            hooks.note(s.kind + " took " + fmt_double(std::round(seconds_since(ts))) + " s");
-        log_stage(p, entry);
+        if (hooks.note && seconds_since(ts) > 1.0) {
+            std::ostringstream m;
+            m << s.kind << " took " << std::round(seconds_since(ts)) << " s";
+            hooks.note(m.str());
+        }
+        p.provenance.stages.push_back(std::move(record));
         ++p.progress.stage;
         p.progress.stage_steps = 0;
         p.progress.probe_start = -1;
         if (hooks.checkpoint) hooks.checkpoint(p);
     }
-    if (!equilibrated) res.report = md::check_equilibrium(p, params.thresholds);
+    if (!equilibrated) res.report = md::check_equilibrium(p, params.thresholds());
     res.wall_s = seconds_since(t0);
     res.md_steps = p.steps - steps0;
     return res;

@@ -4,6 +4,7 @@
 // written by the caller through the checkpoint hook).
 #include "geometry/packing.hpp"
 #include "md/equilibrium.hpp"
+#include "protocol/parameters.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -14,49 +15,11 @@
 
 namespace granpack::protocol {
 
-/// A recipe that cannot be used: the message names the file, the line and the field.
-struct RecipeError : std::runtime_error {
-    using std::runtime_error::runtime_error;
-};
-
-/// The run-wide inputs of a preparation (a recipe's [parameters] table plus command-line
-/// overrides). Stages may override the material and loading fields for themselves. Physical
-/// loading enters through P_kPa, from which kappa follows for glass (E = 70 GPa, nu = 0.3)
-/// unless kappa is given.
-struct RecipeParams {
-    std::string state = "A";
-    int n = 500; ///< spheres, 4 k^3
-    std::uint64_t seed = 1;
-    double mu = 0.0;     ///< friction coefficient (inf: never slides)
-    double P_kPa = 10.0; ///< target pressure
-    double kappa = 0.0;  ///< stiffness number; 0: from P_kPa
-    double nu = 0.3;
-    double zeta = 0.98;        ///< normal damping, fraction of critical
-    double I_max = -1.0;       ///< strain-rate cap, 1/tau; < 0 or inf: none
-    double dt_factor = 0.1;    ///< see md::time_step
-    double cell_mass = 0.0;    ///< M; 0: total particle mass
-    double skin = 0.1;         ///< Verlet skin, a
-    double max_time = 20000.0; ///< equilibrate fails past this, tau
-    double probe_time = 2.0;   ///< after zeroing velocities, tau of dynamics that must keep
-                               ///< every criterion met
-    int check_interval = 100;  ///< steps between equilibrium checks
-    int threads = 1;
-    md::EquilibriumThresholds thresholds;
-
-    double kappa_value() const;
-    nlohmann::json to_json() const;
-    /// Fields absent from j keep their current values; unknown keys are an error.
-    void update(const nlohmann::json& j, const std::string& where);
-};
-
-/// Kappa of glass beads (E = 70 GPa, nu = 0.3) at pressure P (kPa): (Et/P)^(2/3).
-double glass_kappa(double P_kPa, double nu = 0.3);
-
 /// One stage: its kind and its own fields (SPEC section 6 vocabulary).
 struct StageSpec {
     std::string kind;
-    nlohmann::json fields = nlohmann::json::object();
-    int line = 0; ///< where it starts in the recipe file
+    nlohmann::json fields = nlohmann::json::object(); ///< checked against the kind's schema
+    int line = 0;                                     ///< where it starts in the recipe file
 };
 
 /// A recipe as data: what a TOML file under recipes/ says.

@@ -9,6 +9,7 @@
 #include "io/formats_picture.hpp"
 #include "md/equilibrium.hpp"
 #include "protocol/recipe.hpp"
+#include "protocol/stage.hpp"
 #include "rigidity/rigidity.hpp"
 
 #include <nlohmann/json.hpp>
@@ -154,45 +155,53 @@ protocol::Recipe recipe_named(const std::string& name) {
     }
 }
 
-/// The recipe's run-wide parameters with the keyword overrides; unknown keys raise TypeError.
+/// The recipe's run-wide parameters with the keyword overrides (the parameters of
+/// protocol/parameters.def); unknown keys raise TypeError, bad values ValueError.
 protocol::RecipeParams recipe_params(const protocol::Recipe& recipe, const py::kwargs& overrides) {
     protocol::RecipeParams params = recipe.params();
     json j = json::object();
     for (const auto& [k, v] : overrides) {
         const std::string key = k.cast<std::string>();
-        if (key == "threads") {
-            params.threads = v.cast<int>();
-            continue;
-        }
+        if (!protocol::find_parameter(key))
+            throw py::type_error("keyword arguments: field '" + key +
+                                 "': unknown parameter (known: " + protocol::parameter_names() +
+                                 ")");
         j[key] = from_python(v, key);
     }
     try {
         params.update(j, "keyword arguments");
     } catch (const protocol::RecipeError& e) {
-        std::string known;
-        const json all = params.to_json();
-        for (auto it = all.begin(); it != all.end(); ++it)
-            if (it.key() != "state") known += " " + it.key();
-        throw py::type_error(std::string(e.what()) + " (known:" + known + " threads)");
+        throw py::value_error(e.what());
     }
     return params;
 }
 
-/// TOML text of a one-stage recipe that starts from the given packing.
-std::string one_stage_toml(const std::string& kind, const py::kwargs& fields) {
-    std::string t =
-        "name = \"python\"\nsource = \"python\"\n[[stage]]\nkind = " + json(kind).dump() + "\n";
+/// Every run parameter of `params` (the keywords run_recipe and equilibrate accept).
+json all_parameters(const protocol::RecipeParams& params) {
+    json j = json::object();
+    for (const auto& d : protocol::parameter_table())
+        j[d.name] = d.get(params);
+    return j;
+}
+
+/// A one-stage recipe that starts from the packing given, its fields checked by the stage's
+/// schema (no TOML text in between).
+protocol::Recipe one_stage_recipe(const std::string& kind, const py::kwargs& fields) {
+    json j = json::object();
     for (const auto& [k, v] : fields) {
         const std::string key = k.cast<std::string>();
-        const json x = from_python(v, key);
-        std::string value;
-        if (x.is_string())
-            value = x.get<std::string>() == "inf" ? "inf" : x.dump();
-        else
-            value = x.dump();
-        t += key + " = " + value + "\n";
+        j[key] = from_python(v, key);
     }
-    return t;
+    protocol::Recipe r;
+    r.name = "python";
+    r.source = "python";
+    r.origin = "run_stage";
+    try {
+        r.stages.push_back(protocol::make_stage(kind, j, "run_stage"));
+    } catch (const protocol::RecipeError& e) {
+        throw py::value_error(e.what());
+    }
+    return r;
 }
 
 json result_json(const protocol::RecipeResult& r) {
@@ -425,12 +434,28 @@ normal (nc, 3) unit vector from i to the nearest image of j)")
         .def_property_readonly(
             "seed", [](const PyPacking& s) { return s.p.seed; }, "random seed of the recipe")
         .def_property_readonly(
-            "recipe", [](const PyPacking& s) { return s.p.recipe; },
-            "history of the stages that made the packing")
+            "recipe", [](const PyPacking& s) { return s.p.history(); },
+            "readable history of how the packing was made (from its stage records)")
         .def_property_readonly(
             "parameters",
-            [](const PyPacking& s) { return to_python(json::parse(s.p.parameters_json)); },
+            [](const PyPacking& s) {
+                return to_python(protocol::to_json(s.p.provenance.parameters));
+            },
             "every parameter of the recipe that made it, as a dict")
+        .def_property_readonly(
+            "stages",
+            [](const PyPacking& s) {
+                py::list l;
+                for (const auto& r : s.p.provenance.stages) {
+                    json j = protocol::to_json(r.values);
+                    j["recipe"] = r.recipe;
+                    j["index"] = r.index;
+                    j["kind"] = r.kind;
+                    l.append(to_python(j));
+                }
+                return l;
+            },
+            "one dict per stage that made the packing: recipe, index, kind and its record")
         .def_property_readonly(
             "time", [](const PyPacking& s) { return s.p.time; }, "simulated time, tau")
         .def_property_readonly(
@@ -500,7 +525,7 @@ the contact network). format overrides the extension.)");
     m.def(
         "recipe_defaults",
         [](const std::string& recipe) {
-            return to_python(recipe_named(recipe).params().to_json());
+            return to_python(all_parameters(recipe_named(recipe).params()));
         },
         "recipe"_a = "A",
         "The run-wide parameters of a recipe (shipped name or TOML path) as a dict: the keywords "
@@ -520,6 +545,7 @@ the contact network). format overrides the extension.)");
                 out = *source;
                 out.p.progress = RecipeProgress{};
             }
+            out.p.provenance.parameters = params.to_values();
             protocol::RecipeResult r;
             {
                 const protocol::Hooks hooks = hooks_for(progress);
@@ -541,12 +567,7 @@ packing and {"equilibrium": criteria, "wall_s", "md_steps", "max_strain_rate"}.)
         "run_stage",
         [](PyPacking& s, const std::string& kind, const std::string& name,
            const py::object& progress, const py::kwargs& fields) {
-            protocol::Recipe stage;
-            try {
-                stage = protocol::parse_recipe(one_stage_toml(kind, fields), "run_stage");
-            } catch (const protocol::RecipeError& e) {
-                throw py::value_error(e.what());
-            }
+            const protocol::Recipe stage = one_stage_recipe(kind, fields);
             const protocol::RecipeParams params = recipe_named(name).params();
             protocol::RecipeResult r;
             {

@@ -1,0 +1,42 @@
+// Stage `lattice`: the start of a recipe without a source (SPEC section 6).
+#include "geometry/lattice.hpp"
+#include "protocol/stage.hpp"
+
+namespace granpack::protocol {
+
+namespace {
+
+std::vector<NamedValue> apply(const StageContext& c, Packing& p) {
+    const RecipeParams& run = c.run;
+    const int k = fcc_cells_for(run.n);
+    const double phi = c.field("phi");
+    const double kT = c.field("kT");
+    // A new packing: the run's parameters stay, the stage records start over.
+    std::vector<NamedValue> parameters = std::move(p.provenance.parameters);
+    p = fcc_lattice(k, phi, kT, run.seed);
+    p.provenance.parameters = std::move(parameters);
+    p.material.kappa = run.kappa_value();
+    p.material.nu = run.nu;
+    p.pressure_kPa = run.P_kPa;
+    return {{"phi", phi},
+            {"kT", kT},
+            {"n", static_cast<std::int64_t>(run.n)},
+            {"seed", run.seed},
+            {"recipe_file", c.recipe.origin}};
+}
+
+} // namespace
+
+const StageKind& stage_lattice() {
+    static const StageKind k{
+        "lattice",
+        "n = 4 k^3 equal spheres (diameter 1) on an FCC lattice at solid fraction `phi`, "
+        "Maxwell velocities at `kT` drawn from the run's seed.",
+        {stage_field("phi", "", 0.45, "(0, 0.7405]", "solid fraction of the lattice"),
+         stage_field("kT", "m a^2/tau^2", 1.0, "[0, inf)", "temperature of the velocities")},
+        {},
+        apply};
+    return k;
+}
+
+} // namespace granpack::protocol
