@@ -222,7 +222,7 @@ TEST(Stages, RegistryHasEveryKindAndChecksFields) {
          {"lattice", "melt", "grow", "to_md", "expand", "mix", "set", "equilibrate"})
         EXPECT_NE(std::find(names.begin(), names.end(), k), names.end()) << k;
     const std::string head = "name = \"x\"\n[[stage]]\nkind = \"lattice\"\n";
-    EXPECT_EQ(error_of(head + "phi = 0.9\n"), "r.toml:4: field 'phi': 0.9 is outside (0, 0.7405]");
+    EXPECT_EQ(error_of(head + "phi = 0.9\n"), "r.toml:4: field 'phi': 0.9 is outside (0, 0.7405)");
     EXPECT_EQ(error_of(head + "[[stage]]\nkind = \"set\"\nP_kPa = 3\n"),
               "r.toml:6: field 'P_kPa': not a field of stage 'set'");
     EXPECT_EQ(error_of(head + "[[stage]]\nkind = \"equilibrate\"\nzeta = 2\n"),

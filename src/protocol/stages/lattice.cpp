@@ -32,7 +32,7 @@ const StageKind& stage_lattice() {
         "lattice",
         "n = 4 k^3 equal spheres (diameter 1) on an FCC lattice at solid fraction `phi`, "
         "Maxwell velocities at `kT` drawn from the run's seed.",
-        {stage_field("phi", "", 0.45, "(0, 0.7405]", "solid fraction of the lattice"),
+        {stage_field("phi", "", 0.45, "(0, 0.7405)", "solid fraction of the lattice"),
          stage_field("kT", "m a^2/tau^2", 1.0, "[0, inf)", "temperature of the velocities")},
         {},
         apply};
