@@ -1,5 +1,6 @@
 // Recipes as data: every shipped recipe parses, and a bad recipe is refused with a message
 // naming the file, the line and the field.
+#include "geometry/lattice.hpp"
 #include "protocol/recipe.hpp"
 #include "protocol/stage.hpp"
 
@@ -230,4 +231,72 @@ TEST(Stages, RegistryHasEveryKindAndChecksFields) {
     EXPECT_EQ(error_of(head + "[[stage]]\nkind = \"equilibrate\"\nP_kPa = 3\nmu = \"inf\"\n"), "");
     EXPECT_THROW(protocol::make_stage("melt", {{"q6", "x"}}, "py"), protocol::RecipeError);
     EXPECT_EQ(protocol::make_stage("melt", {{"q6", 0.1}}, "py").fields["q6"], 0.1);
+}
+
+namespace {
+
+/// A compressed FCC crystal (phi 0.75 > close packing, so every neighbour pair overlaps):
+/// by symmetry every sphere is in equilibrium.
+Packing squeezed_crystal(double kT) {
+    Packing p = fcc_lattice(2, 0.7, kT, 7);
+    const double c = std::cbrt(0.7 / 0.75);
+    for (auto& r : p.r)
+        r *= c;
+    p.cell.L *= c;
+    p.material.kappa = 1000.0;
+    p.material.mu = 0.3;
+    p.material.zeta = 0.98;
+    return p;
+}
+
+double kinetic(const Packing& p) {
+    double k = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        k += 0.5 * p.mass(i) * p.v[i].squaredNorm() + 0.5 * p.inertia(i) * p.omega[i].squaredNorm();
+    return k;
+}
+
+protocol::RecipeResult hold(Packing& p, double time) {
+    const protocol::Recipe r = protocol::parse_recipe(
+        "name = \"h\"\nsource = \"x\"\n[[stage]]\nkind = \"hold\"\ntime = " + std::to_string(time) +
+            "\n",
+        "hold.toml");
+    p.progress = {};
+    return protocol::run_recipe(r, r.params(), p, {});
+}
+
+} // namespace
+
+// The hold stage: MD at a fixed cell. The cell does not move (not one bit), a packing in
+// equilibrium stays where it is, kinetic energy is damped, and the record holds the mean
+// pressure of the hold.
+TEST(Stages, HoldKeepsTheCellAndAnEquilibrium) {
+    Packing p = squeezed_crystal(0.0);
+    const Vec3 L = p.cell.L;
+    const std::vector<Vec3> r0 = p.r;
+    hold(p, 5.0);
+    EXPECT_EQ(p.cell.L[0], L[0]);
+    EXPECT_EQ(p.cell.L[1], L[1]);
+    EXPECT_EQ(p.cell.L[2], L[2]);
+    double moved = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        moved = std::max(moved, p.cell.branch(r0[i], p.r[i]).norm());
+    EXPECT_LT(moved, 1e-9);
+    EXPECT_LT(kinetic(p), 1e-20);
+    ASSERT_EQ(p.provenance.stages.size(), 1u);
+    const auto& rec = p.provenance.stages.back();
+    EXPECT_EQ(rec.kind, "hold");
+    double mean = -1.0;
+    for (const auto& nv : rec.values)
+        if (nv.name == "mean_pressure") mean = std::get<double>(nv.value);
+    EXPECT_GT(mean, 0.0); // every pair overlaps: a repulsive, positive pressure
+    EXPECT_EQ(p.contacts.size(), 6 * p.size());
+
+    Packing hot = squeezed_crystal(1e-3);
+    const Vec3 Lh = hot.cell.L;
+    const double k0 = kinetic(hot);
+    hold(hot, 20.0);
+    EXPECT_EQ(hot.cell.L[0], Lh[0]);
+    EXPECT_EQ(hot.cell.L[2], Lh[2]);
+    EXPECT_LT(kinetic(hot), 0.01 * k0); // damped, not grown
 }

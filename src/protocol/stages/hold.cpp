@@ -1,0 +1,45 @@
+// Stage `hold`: MD at a fixed cell for a given time, recording the mean pressure.
+#include "md/engine.hpp"
+#include "protocol/stage.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace granpack::protocol {
+
+namespace {
+
+std::vector<NamedValue> apply(const StageContext& c, Packing& p) {
+    md::Options mo;
+    mo.dt_factor = c.run.dt_factor;
+    mo.stress_control = false;
+    mo.skin = c.run.skin;
+    mo.threads = c.run.threads;
+    md::Engine engine(p, mo);
+    const auto steps = static_cast<std::uint64_t>(std::ceil(c.field("time") / engine.dt()));
+    double sum = 0.0;
+    for (std::uint64_t s = 0; s < steps; ++s) {
+        engine.step();
+        sum += engine.last_stress().pressure();
+    }
+    engine.sync_contacts();
+    p.progress.stage_steps = steps;
+    return {{"time", c.field("time")},
+            {"md_steps", steps},
+            {"mean_pressure", steps ? sum / static_cast<double>(steps) : 0.0}};
+}
+
+} // namespace
+
+const StageKind& stage_hold() {
+    static const StageKind k{
+        "hold",
+        "MD at a fixed cell (no stress control) with the packing's material for `time`; "
+        "records the mean pressure over the hold (units of P).",
+        {stage_field("time", "tau", 1.0, "(0, inf)", "duration of the hold")},
+        {},
+        apply};
+    return k;
+}
+
+} // namespace granpack::protocol
