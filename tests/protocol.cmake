@@ -1,4 +1,5 @@
 granpack_add_test(test_endtoend ${CMAKE_CURRENT_SOURCE_DIR}/test_endtoend.cpp
                   LIBS granpack_protocol granpack_analysis)
-granpack_add_test(test_recipe ${CMAKE_CURRENT_SOURCE_DIR}/test_recipe.cpp LIBS granpack_protocol)
+granpack_add_test(test_recipe ${CMAKE_CURRENT_SOURCE_DIR}/test_recipe.cpp LIBS granpack_protocol
+                  granpack_io)
 granpack_add_test(test_divalent ${CMAKE_CURRENT_SOURCE_DIR}/test_divalent.cpp LIBS granpack_protocol)

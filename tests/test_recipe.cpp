@@ -1,6 +1,7 @@
 // Recipes as data: every shipped recipe parses, and a bad recipe is refused with a message
 // naming the file, the line and the field.
 #include "geometry/lattice.hpp"
+#include "io/packing_file.hpp"
 #include "protocol/recipe.hpp"
 #include "protocol/stage.hpp"
 
@@ -8,8 +9,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <string>
 
@@ -299,4 +302,85 @@ TEST(Stages, HoldKeepsTheCellAndAnEquilibrium) {
     EXPECT_EQ(hot.cell.L[0], Lh[0]);
     EXPECT_EQ(hot.cell.L[2], Lh[2]);
     EXPECT_LT(kinetic(hot), 0.01 * k0); // damped, not grown
+}
+
+// Provenance through the file: every kind of typed value comes back as it went in.
+TEST(Provenance, RoundTripsThroughTheFile) {
+    Packing p = squeezed_crystal(0.0);
+    p.recipe = "made here";
+    p.provenance.parameters = protocol::load_recipe("Z").params().to_values();
+    p.provenance.stages.push_back({"Z",
+                                   3,
+                                   "grow",
+                                   {{"jammed", true},
+                                    {"md_steps", std::uint64_t{123456789012345}},
+                                    {"count", std::int64_t{-4}},
+                                    {"cap", std::numeric_limits<double>::infinity()},
+                                    {"phi", 0.6123456789012345},
+                                    {"file", std::string("builtin:Z")},
+                                    {"series", std::vector<double>{0.49, 0.58}},
+                                    {"empty", std::vector<double>{}}}});
+    p.provenance.stages.push_back({"Z", 4, "to_md", {}});
+    const std::string path = std::string(GRANPACK_BINARY_DIR) + "/provenance_rt.h5";
+    io::write_packing(path, p);
+    const Packing q = io::read_packing(path);
+    EXPECT_EQ(q.recipe, "made here");
+    ASSERT_EQ(q.provenance.stages.size(), 2u);
+    // Values come back sorted by name (HDF5 attribute order); compare as sets.
+    auto sorted = [](std::vector<NamedValue> v) {
+        std::sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
+        return v;
+    };
+    EXPECT_EQ(sorted(q.provenance.stages[0].values), sorted(p.provenance.stages[0].values));
+    EXPECT_EQ(q.provenance.stages[0].kind, "grow");
+    EXPECT_EQ(q.provenance.stages[0].index, 3);
+    EXPECT_EQ(q.provenance.stages[1].kind, "to_md");
+    EXPECT_EQ(sorted(q.provenance.parameters), sorted(p.provenance.parameters));
+    EXPECT_TRUE(protocol::same_parameters(q, protocol::load_recipe("Z").params()));
+    EXPECT_FALSE(protocol::same_parameters(q, protocol::load_recipe("D").params()));
+    EXPECT_NE(q.history().find("made here; recipe Z: grow "), std::string::npos) << q.history();
+    EXPECT_NE(q.history().find(" jammed=true "), std::string::npos) << q.history();
+    std::remove(path.c_str());
+}
+
+// A file of format 1 (made by granpack before the provenance was typed: C from A, n = 32,
+// seed 2) still reads, its parameters equal today's for the same run (so its checkpoints and
+// samples are reused), and today's code makes the same packing bit for bit.
+TEST(Provenance, ReadsFormat1AndRemakesItBitForBit) {
+    const Packing old =
+        io::read_packing(std::string(GRANPACK_SOURCE_DIR) + "/tests/data/format1_C32.h5");
+    protocol::RecipeParams c = protocol::load_recipe("C").params();
+    c.update({{"n", 32}, {"seed", 2}}, "test");
+    EXPECT_TRUE(protocol::same_parameters(old, c));
+    std::vector<std::string> kinds;
+    for (const auto& r : old.provenance.stages)
+        kinds.push_back(r.kind);
+    EXPECT_EQ(kinds, (std::vector<std::string>{"lattice", "melt", "to_md", "equilibrate", "expand",
+                                               "mix", "to_md", "equilibrate"}));
+    bool mix_time = false;
+    for (const auto& nv : old.provenance.stages[5].values)
+        mix_time = mix_time || (nv.name == "run_time" && std::get<double>(nv.value) > 0.0);
+    EXPECT_TRUE(mix_time);
+    EXPECT_NE(old.recipe.find("then recipe C"), std::string::npos);
+
+    const protocol::Recipe ra = protocol::load_recipe("A");
+    protocol::RecipeParams a = ra.params();
+    a.update({{"n", 32}, {"seed", 2}}, "test");
+    Packing p;
+    protocol::run_recipe(ra, a, p, {});
+    p.progress = {};
+    protocol::run_recipe(protocol::load_recipe("C"), c, p, {});
+    ASSERT_EQ(p.size(), old.size());
+    EXPECT_EQ(p.steps, old.steps);
+    EXPECT_EQ(p.time, old.time);
+    for (std::size_t i = 0; i < p.size(); ++i)
+        for (int k = 0; k < 3; ++k) {
+            EXPECT_EQ(p.r[i][k], old.r[i][k]);
+            EXPECT_EQ(p.v[i][k], old.v[i][k]);
+        }
+    ASSERT_EQ(p.contacts.size(), old.contacts.size());
+    for (std::size_t k = 0; k < p.contacts.size(); ++k) {
+        EXPECT_EQ(p.contacts[k].N, old.contacts[k].N);
+        EXPECT_EQ(p.contacts[k].T[0], old.contacts[k].T[0]);
+    }
 }
