@@ -326,20 +326,14 @@ TEST(Provenance, RoundTripsThroughTheFile) {
     const Packing q = io::read_packing(path);
     EXPECT_EQ(q.recipe, "made here");
     ASSERT_EQ(q.provenance.stages.size(), 2u);
-    // Values come back sorted by name (HDF5 attribute order); compare as sets.
-    auto sorted = [](std::vector<NamedValue> v) {
-        std::sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
-        return v;
-    };
-    EXPECT_EQ(sorted(q.provenance.stages[0].values), sorted(p.provenance.stages[0].values));
-    EXPECT_EQ(q.provenance.stages[0].kind, "grow");
+    // The same values in the same order (the file keeps the order they were written in).
+    EXPECT_EQ(q.provenance, p.provenance);
     EXPECT_EQ(q.provenance.stages[0].index, 3);
-    EXPECT_EQ(q.provenance.stages[1].kind, "to_md");
-    EXPECT_EQ(sorted(q.provenance.parameters), sorted(p.provenance.parameters));
     EXPECT_TRUE(protocol::same_parameters(q, protocol::load_recipe("Z").params()));
     EXPECT_FALSE(protocol::same_parameters(q, protocol::load_recipe("D").params()));
-    EXPECT_NE(q.history().find("made here; recipe Z: grow "), std::string::npos) << q.history();
-    EXPECT_NE(q.history().find(" jammed=true "), std::string::npos) << q.history();
+    EXPECT_NE(q.history().find("made here; recipe Z: grow jammed=true md_steps=123456789012345"),
+              std::string::npos)
+        << q.history();
     std::remove(path.c_str());
 }
 

@@ -370,7 +370,11 @@ void add_prepare(CLI::App& app) {
         std::string help = d.doc + (d.unit.empty() ? "" : " (" + d.unit + ")");
         if (!d.check.text().empty()) help += "; " + d.check.text();
         help += "; default: the recipe's, else " + d.default_text;
-        prepare_cmd->add_option(d.flag, a.parameters[d.name], help);
+        const std::string type = d.check.type == protocol::Check::Type::integer  ? "INT"
+                                 : d.check.type == protocol::Check::Type::string ? "TEXT"
+                                 : d.check.accepts_inf()                         ? "REAL|inf"
+                                                                                 : "REAL";
+        prepare_cmd->add_option(d.flag, a.parameters[d.name], help)->type_name(type);
     }
     prepare_cmd->add_option("--checkpoint-every", a.checkpoint_s, "seconds between checkpoints")
         ->capture_default_str();

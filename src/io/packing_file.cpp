@@ -42,8 +42,13 @@ class Writer {
         H5Pset_obj_track_times(gcpl_, false);
         dcpl_ = H5Pcreate(H5P_DATASET_CREATE);
         H5Pset_obj_track_times(dcpl_, false);
+        // Provenance groups keep their attributes in the order written, so a packing read
+        // back and written again gives the same values in the same order (and the same bytes).
+        ordered_gcpl_ = H5Pcopy(gcpl_);
+        H5Pset_attr_creation_order(ordered_gcpl_, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
     }
     ~Writer() {
+        H5Pclose(ordered_gcpl_);
         H5Pclose(dcpl_);
         H5Pclose(gcpl_);
         if (file_ >= 0) H5Fclose(file_);
@@ -127,8 +132,9 @@ class Writer {
             },
             nv.value);
     }
-    hid_t subgroup(hid_t parent, const std::string& name) {
-        hid_t g = H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, gcpl_, H5P_DEFAULT);
+    /// A group whose attributes keep their creation order (the provenance).
+    hid_t ordered_group(hid_t parent, const std::string& name) {
+        hid_t g = H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, ordered_gcpl_, H5P_DEFAULT);
         if (g < 0) fail(name.c_str());
         groups_.push_back(g);
         return g;
@@ -145,7 +151,7 @@ class Writer {
         throw FileError(shown_ + ": cannot write '" + what + "'");
     }
     std::string shown_;
-    hid_t fapl_ = -1, file_ = -1, gcpl_ = -1, dcpl_ = -1;
+    hid_t fapl_ = -1, file_ = -1, gcpl_ = -1, dcpl_ = -1, ordered_gcpl_ = -1;
     std::vector<hid_t> groups_;
 };
 
@@ -229,15 +235,20 @@ class Reader {
     /// Every attribute of group `obj` as a typed value, by name.
     std::vector<NamedValue> values(const std::string& obj) const {
         if (!has_path(obj.c_str())) fail(obj, "missing group");
+        // In the order written where the file kept it (granpack does), else by name.
         std::vector<std::string> names;
+        auto collect = [](hid_t, const char* name, const H5A_info_t*, void* out) -> herr_t {
+            static_cast<std::vector<std::string>*>(out)->push_back(name);
+            return 0;
+        };
         hsize_t idx = 0;
-        H5Aiterate_by_name(
-            file_, obj.c_str(), H5_INDEX_NAME, H5_ITER_INC, &idx,
-            [](hid_t, const char* name, const H5A_info_t*, void* out) -> herr_t {
-                static_cast<std::vector<std::string>*>(out)->push_back(name);
-                return 0;
-            },
-            &names, H5P_DEFAULT);
+        if (H5Aiterate_by_name(file_, obj.c_str(), H5_INDEX_CRT_ORDER, H5_ITER_INC, &idx, collect,
+                               &names, H5P_DEFAULT) < 0) {
+            names.clear();
+            idx = 0;
+            H5Aiterate_by_name(file_, obj.c_str(), H5_INDEX_NAME, H5_ITER_INC, &idx, collect,
+                               &names, H5P_DEFAULT);
+        }
         std::vector<NamedValue> out;
         for (const auto& n : names)
             out.push_back({n, value(obj, n)});
@@ -449,16 +460,16 @@ void write_packing(const std::string& path, const Packing& p) {
         w.attr_u64(prog, "stage_steps", p.progress.stage_steps);
         w.attr_i64(prog, "probe_start", p.progress.probe_start);
 
-        const hid_t prov = w.group("provenance");
+        const hid_t prov = w.ordered_group(w.root(), "provenance");
         w.attr(prov, "origin", p.recipe);
-        const hid_t params = w.subgroup(prov, "parameters");
+        const hid_t params = w.ordered_group(prov, "parameters");
         for (const auto& nv : p.provenance.parameters)
             w.value(params, nv);
-        const hid_t stages = w.subgroup(prov, "stages");
+        const hid_t stages = w.ordered_group(prov, "stages");
         w.attr_i64(stages, "count", static_cast<long long>(p.provenance.stages.size()));
         for (std::size_t k = 0; k < p.provenance.stages.size(); ++k) {
             const StageRecord& r = p.provenance.stages[k];
-            const hid_t g = w.subgroup(stages, std::to_string(k));
+            const hid_t g = w.ordered_group(stages, std::to_string(k));
             w.attr(g, "recipe", r.recipe);
             w.attr_i64(g, "index", r.index);
             w.attr(g, "kind", r.kind);

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -38,7 +39,7 @@ struct Check {
     /// Parse "(0, 0.3]", "[0, inf]", "(0, inf] or -1"; "" is any string.
     static Check parse(Type type, const std::string& spec);
     bool accepts(double x) const;
-    bool accepts_inf() const { return type == Type::real && hi == hi + 1.0 && !hi_open; }
+    bool accepts_inf() const { return type == Type::real && std::isinf(hi) && !hi_open; }
     /// The interval as written in the docs and in error messages.
     std::string text() const;
     /// "real", "real or inf", "integer", "string".

@@ -95,8 +95,28 @@ def main():
     check("temperature" in msg and "seed" in msg, msg)
     raises(ValueError, granpack.run_recipe, "no_such_recipe")
     check("A" in granpack.recipes() and "D" in granpack.recipes(), "shipped recipes")
+    check("threads" in d and d["threads"] == 1, "recipe_defaults lists every keyword")
     msg = raises(ValueError, granpack.run_stage, p.copy(), "equilibrate", wobble=1)
     check("wobble" in msg, msg)
+    msg = raises(ValueError, granpack.run_stage, p.copy(), "hold", time=-1.0)
+    check("'time'" in msg and "outside" in msg, msg)
+    msg = raises(ValueError, granpack.run_recipe, "A", n=32, zeta=2.0)
+    check("zeta" in msg, msg)
+    # Provenance: the stage records of the file, and the history made from them.
+    check([s["kind"] for s in p.stages] == ["lattice", "melt", "to_md", "equilibrate"],
+          "stage records %s" % p.stages)
+    check(p.stages[1]["q6"] < p.stages[1]["q6_initial"], "melt record")
+    check("recipe A: lattice" in p.recipe, p.recipe)
+    # A stage from keywords (no TOML in between): hold at a fixed cell.
+    held = p.copy()
+    res = granpack.run_stage(held, "hold", time=0.5)
+    check(np.array_equal(held.cell, p.cell), "hold keeps the cell")
+    rec = held.stages[-1]
+    check(rec["kind"] == "hold" and rec["md_steps"] > 0, "hold record %s" % rec)
+    # Equilibrated at P = 1: held at its cell it keeps that pressure and stays in place.
+    check(abs(rec["mean_pressure"] - 1.0) < 1e-3, "mean pressure held %g" % rec["mean_pressure"])
+    check(np.abs(held.positions - p.positions).max() < 1e-3, "an equilibrium held stays put")
+    check(res["md_steps"] == rec["md_steps"], "md steps reported")
     # A single stage: equilibrate a packing dilated by 2e-4 (the stress drops below P) back
     # to equilibrium at P = 1; it recovers its solid fraction.
     dilated = p.copy()
