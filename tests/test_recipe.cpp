@@ -356,6 +356,7 @@ TEST(Provenance, ReadsFormat1AndRemakesItBitForBit) {
         mix_time = mix_time || (nv.name == "run_time" && std::get<double>(nv.value) > 0.0);
     EXPECT_TRUE(mix_time);
     EXPECT_NE(old.recipe.find("then recipe C"), std::string::npos);
+    EXPECT_EQ(old.history(), old.recipe); // its text already tells the stages
 
     const protocol::Recipe ra = protocol::load_recipe("A");
     protocol::RecipeParams a = ra.params();

@@ -72,8 +72,11 @@ inline std::string history(const std::string& origin, const Provenance& pv) {
     std::string t = origin;
     std::string recipe = "\x01";
     for (const auto& r : pv.stages) {
+        // Records without a recipe come from format-1 files, whose origin text already
+        // tells their stages.
+        if (r.recipe.empty()) continue;
         if (!t.empty()) t += "; ";
-        if (r.recipe != recipe && !r.recipe.empty()) {
+        if (r.recipe != recipe) {
             t += "recipe " + r.recipe + ": ";
             recipe = r.recipe;
         }

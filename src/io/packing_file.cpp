@@ -375,7 +375,9 @@ void read_provenance(const Reader& rd, Packing& p) {
     }
 }
 
-/// Format 1: the history as text in @recipe, parameters and stage log as JSON strings.
+/// Format 1: the history as text in @recipe, parameters and stage log as JSON strings. The
+/// records get no recipe name (the log did not say which recipe each stage belonged to); the
+/// text stays the origin, so history() and the analysis report read as before.
 void read_provenance_v1(const Reader& rd, const std::string& path, Packing& p) {
     p.recipe = rd.attr_string("/", "recipe");
     nlohmann::json params, log;

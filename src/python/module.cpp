@@ -581,9 +581,10 @@ packing and {"equilibrium": criteria, "wall_s", "md_steps", "max_strain_rate"}.)
         "packing"_a, "kind"_a, "recipe"_a = "A", "progress"_a = py::none(),
         R"(run_stage(packing, kind, recipe="A", progress=None, **fields) -> dict
 
-One stage of SPEC section 6 (kind: melt, grow, to_md, expand, mix, set, equilibrate, ...)
-applied in place, with the stage's own fields as keywords and the run-wide parameters of
-`recipe`. Unknown kinds or fields raise ValueError naming them.)");
+One stage (kind: lattice, melt, grow, to_md, expand, mix, set, equilibrate, hold; fields in
+docs/STAGES.md) applied in place, with the stage's own fields as keywords and the run-wide
+parameters of `recipe`; its record is appended to packing.stages. Unknown kinds or fields and
+values out of range raise ValueError naming them.)");
 
     m.def(
         "equilibrate",
