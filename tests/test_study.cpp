@@ -66,7 +66,7 @@ study::SampleWork stand_in(Recorder& rec) {
         std::this_thread::sleep_for(std::chrono::milliseconds(50));
         Packing p = fcc_lattice(2, 0.5, 0.0, par.seed);
         p.seed = par.seed;
-        p.parameters_json = par.to_json().dump();
+        p.provenance.parameters = par.to_values();
         io::write_packing(s.file, p);
         rec.add("end " + s.label);
         return p;

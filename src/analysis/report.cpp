@@ -57,7 +57,7 @@ json analyze(const Packing& p, const Options& opt, const TreatmentII* t2) {
     j["nu"] = p.material.nu;
     j["pressure_kPa"] = p.pressure_kPa;
     j["pressure_target"] = p.pressure_target;
-    j["recipe"] = p.recipe;
+    j["recipe"] = p.history();
 
     const contact::Stress s = contact::stress(p);
     j["pressure"] = s.pressure();

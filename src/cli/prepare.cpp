@@ -3,6 +3,7 @@
 #include "cli/commands.hpp"
 #include "cli/progress.hpp"
 #include "io/packing_file.hpp"
+#include "protocol/state_name.hpp"
 
 #include <fmt/core.h>
 
@@ -13,16 +14,8 @@ namespace granpack::cli {
 protocol::RecipeParams source_params(const protocol::Recipe& source,
                                      const protocol::RecipeParams& params) {
     protocol::RecipeParams q = source.params();
-    q.n = params.n;
-    q.seed = params.seed;
-    q.dt_factor = params.dt_factor;
-    q.cell_mass = params.cell_mass;
-    q.skin = params.skin;
-    q.max_time = params.max_time;
-    q.probe_time = params.probe_time;
-    q.check_interval = params.check_interval;
-    q.threads = params.threads;
-    q.thresholds = params.thresholds;
+    for (const auto& d : protocol::parameter_table())
+        if (d.carried) d.copy(params, q);
     return q;
 }
 
@@ -30,11 +23,9 @@ namespace {
 
 std::string source_file(const std::string& out, const std::string& state) {
     std::filesystem::path p(out);
-    std::string stem = p.stem().string();
-    std::string safe = state;
-    for (char& c : safe)
-        if (c == '\'') c = 'p';
-    return (p.parent_path() / (stem + ".source-" + safe + ".h5")).string();
+    return (p.parent_path() /
+            (p.stem().string() + ".source-" + protocol::state_file_stem(state) + ".h5"))
+        .string();
 }
 
 } // namespace
@@ -51,7 +42,7 @@ Packing prepare_to_file(const protocol::Recipe& recipe, const protocol::RecipePa
             throw UsageError(std::string("checkpoint: ") + e.what() +
                              " (use --fresh to ignore it)");
         }
-        if (nlohmann::json::parse(p.parameters_json) != params.to_json()) {
+        if (!protocol::same_parameters(p, params)) {
             if (!options.replace_stale)
                 throw UsageError("checkpoint " + ckpt +
                                  " was made with other parameters; use --fresh to start over");
@@ -89,9 +80,8 @@ Packing prepare_to_file(const protocol::Recipe& recipe, const protocol::RecipePa
         if (p.progress.stage == 0 && p.steps == 0)
             throw UsageError("--from: " + src + " holds no prepared packing");
         p.progress = {};
-        p.recipe += "; then recipe " + recipe.name + " (" + recipe.origin + ") from " + src;
     }
-    if (!resumed) p.parameters_json = params.to_json().dump();
+    if (!resumed) p.provenance.parameters = params.to_values();
 
     ProgressLine bar(options.shared_screen ? 30.0 : 10.0, options.shared_screen);
     protocol::Hooks hooks;

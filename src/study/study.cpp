@@ -4,6 +4,7 @@
 
 #include "geometry/lattice.hpp"
 #include "io/packing_file.hpp"
+#include "protocol/parameters.hpp"
 #include "protocol/state_name.hpp"
 
 #include <fmt/core.h>
@@ -52,7 +53,7 @@ SampleResult prepare_and_analyze(const StudyOptions& o, const protocol::Recipe& 
     if (fs::exists(s.file)) {
         p = io::read_packing(s.file);
         // Reuse compares every run parameter, so a file made otherwise is never taken.
-        reuse = nlohmann::json::parse(p.parameters_json) == par.to_json();
+        reuse = protocol::same_parameters(p, par);
         if (!reuse) {
             fmt::print(stderr, "paper: {} was made with other parameters: preparing again\n",
                        s.file);
