@@ -237,7 +237,7 @@ for s in states:
                      f"{fmt(o.get('Z_cr'), 1, 3)} | {fmt(o.get('Q6_crystalline_mean'))} | "
                      f"{fmt(o.get('cluster_mass_average'), 1, 1)} |")
 
-# (Q4 loc, Q6 loc) classification. The disordered reference is the one of SPEC 7 for the
+# (Q4 loc, Q6 loc) classification. The disordered reference is the one of MODEL.md §7 for the
 # density class nearest to the state's Phi: dense (~0.637), ~0.626, ~0.596.
 DISORDERED_REFERENCES = [(0.637, "disordered_dense", "dense"),
                          (0.626, "disordered_phi0.626", "Φ≈0.626"),
@@ -253,7 +253,7 @@ def disordered_reference(state):
 
 lines += ["", "## (Q4 loc, Q6 loc) classification (treatment I, % of all spheres)", "",
           "A sphere is in a class when |Q4 loc − Q4_ref| ≤ 0.05 and |Q6 loc − Q6_ref| ≤ 0.05: "
-          "fcc (0.191, 0.574), hcp (0.097, 0.485), and the most frequent disordered pair of SPEC 7 "
+          "fcc (0.191, 0.574), hcp (0.097, 0.485), and the most frequent disordered pair of MODEL.md §7 "
           "for the state's density class (the reference nearest to its Φ; none is defined for "
           "d_c = 1.35). Rest: in none of the three.", "",
           "| state | d_c | fcc | hcp | disordered | disordered reference | rest |",
@@ -304,7 +304,7 @@ else:
                          f"{fmt(st('mean_N'))} | {fmt(st('X_1'))} | {fmt(st('M_1'))} | "
                          f"{fmt(st('M_2'))} | {fmt(st('sliding_fraction'), 100, 2)} |")
 
-# D-like variants of SPEC 6, beside the paper's D.
+# D-like variants of MODEL.md §6, beside the paper's D.
 VARIANTS = ["QS10", "QS100", "gas10", "gas100", "gas10-lowdamp"]
 variants = [v for v in VARIANTS if v in results["states"]]
 lines += ["", "## D variants (quasi-static compression, direct compression at 10 and 100 kPa)", ""]

@@ -1,4 +1,4 @@
-// Tests of analysis/ on contact networks (SPEC section 7): rattlers found over several sweeps,
+// Tests of analysis/ on contact networks (MODEL.md section 7): rattlers found over several sweeps,
 // coordination fractions, force statistics, motifs of known lattices and graphs, divalent
 // spheres.
 #include "analysis/backbone.hpp"

@@ -1,4 +1,4 @@
-// Tests of analysis/ bond-orientational order (SPEC section 7): textbook Steinhardt values of
+// Tests of analysis/ bond-orientational order (MODEL.md section 7): textbook Steinhardt values of
 // perfect lattices, rotational invariance, crystalline spheres and clusters.
 #include "analysis/bond_order.hpp"
 

@@ -1,4 +1,4 @@
-// Tests of analysis/ pair structure (SPEC section 7): g(r) of an ideal gas, z(h) of a lattice
+// Tests of analysis/ pair structure (MODEL.md section 7): g(r) of an ideal gas, z(h) of a lattice
 // with a known gap, and the power-law fit of z(h).
 #include "analysis/structure.hpp"
 

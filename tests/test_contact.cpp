@@ -1,4 +1,4 @@
-// Analytic two-sphere tests of the contact law (SPEC section 2), through the kernel and the
+// Analytic two-sphere tests of the contact law (MODEL.md section 2), through the kernel and the
 // engine.
 #include "contact/hertz_mindlin.hpp"
 #include "contact/overlaps.hpp"

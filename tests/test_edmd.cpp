@@ -1,4 +1,4 @@
-// Tests of the edmd/ layer (SPEC section 5): exact collisions, conservation, LS growth and
+// Tests of the edmd/ layer (MODEL.md section 5): exact collisions, conservation, LS growth and
 // jamming, melting, hand-over helpers. Calls edmd/ and geometry/.
 #include "edmd/event_driven.hpp"
 #include "edmd/stages.hpp"

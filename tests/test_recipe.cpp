@@ -44,7 +44,7 @@ TEST(Recipe, EveryShippedStateParses) {
     EXPECT_TRUE(std::isinf(protocol::load_recipe("Z").params().mu));
     EXPECT_EQ(protocol::load_recipe("C").source, "A");
     EXPECT_EQ(protocol::load_recipe("B").params().I_max, 1e-4);
-    // 10 kPa glass: kappa ~ 38960 (SPEC section 1).
+    // 10 kPa glass: kappa ~ 38960 (MODEL.md section 1).
     EXPECT_NEAR(protocol::load_recipe("A").params().kappa_value(), 38968.0, 1.0);
 }
 

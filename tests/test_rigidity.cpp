@@ -1,5 +1,5 @@
 // Tests of rigidity/: counts k and h of frameworks with known answers, FCC crystals, and
-// SuiteSparseQR ranks against a dense SVD on small random packings (SPEC section 7).
+// SuiteSparseQR ranks against a dense SVD on small random packings (MODEL.md section 7).
 #include "contact/hertz_mindlin.hpp"
 #include "contact/overlaps.hpp"
 #include "rigidity/networks.hpp"
@@ -124,7 +124,7 @@ TEST(RigidityFramework, DivalentSphereBetweenTwoFixedSpheres) {
     EXPECT_TRUE(m.in_kernel);
     EXPECT_LT(m.residual, 1e-14);
     EXPECT_TRUE(c.identity_holds);
-    // SPEC section 7: v = w0 D t with D = a sqrt(1 - (e.n_ij)^2) and t along n_ij x n_ik.
+    // MODEL.md section 7: v = w0 D t with D = a sqrt(1 - (e.n_ij)^2) and t along n_ij x n_ik.
     const Vec3 nj = contact_geometry(p, p.contacts[0]).n, nk = contact_geometry(p, p.contacts[1]).n;
     const double en = m.e.dot(nj);
     // D = 2 l sqrt(1 - (e.n_ij)^2), l = R - h/2 the lever arm of the contact law (a = 2R = 1).

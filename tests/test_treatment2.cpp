@@ -1,4 +1,4 @@
-// Tests of treatment II (SPEC section 7; dynamics in protocol/, counts in analysis/): rattlers
+// Tests of treatment II (MODEL.md section 7; dynamics in protocol/, counts in analysis/): rattlers
 // pushed by random forces in a frozen backbone come to rest on at least 3 contacts; the
 // backbone does not move; the identity z_II(0) = z + 6 x0 - 2 N_rr / n holds when each
 // rattler rests on exactly 3; the report with a treatment II result has its II entries.

@@ -1,5 +1,5 @@
 # analysis/ only reads packings: geometry/ for the pair search and bond orientation, contact/
-# for the contact law and the one stress routine (SPEC section 3). No md/: treatment II, which
+# for the contact law and the one stress routine (MODEL.md section 3). No md/: treatment II, which
 # runs dynamics, is protocol/treatment2 and hands its result to analyze().
 add_library(granpack_analysis STATIC backbone.cpp bond_order.cpp coordination.cpp
                                      forces.cpp structure.cpp motifs.cpp

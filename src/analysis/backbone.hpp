@@ -1,5 +1,5 @@
 #pragma once
-// analysis/ owns every statistic of an equilibrated packing (SPEC section 7). It reads a
+// analysis/ owns every statistic of an equilibrated packing (MODEL.md section 7). It reads a
 // Packing and returns numbers; it may call geometry/ and contact/.
 #include "geometry/packing.hpp"
 
@@ -7,7 +7,7 @@
 
 namespace granpack::analysis {
 
-/// Rattlers and backbone by iterative removal (paper II.C.1, SPEC section 7).
+/// Rattlers and backbone by iterative removal (paper II.C.1, MODEL.md section 7).
 struct Backbone {
     std::vector<char> rattler;             ///< per sphere: 1 if rattler
     std::vector<int> backbone_contacts;    ///< per sphere: contacts with other backbone spheres

@@ -18,7 +18,7 @@ int find_root(std::vector<int>& parent, int i) {
 
 std::vector<OrderReference> builtin_order_references(double dc) {
     std::vector<OrderReference> refs{{"fcc", 0.191, 0.574}, {"hcp", 0.097, 0.485}};
-    // SPEC section 7: the most frequent disordered (Q4, Q6) for d_c = 1.1, 1.2, 1.3, 1.4.
+    // MODEL.md section 7: the most frequent disordered (Q4, Q6) for d_c = 1.1, 1.2, 1.3, 1.4.
     static const double dcs[4] = {1.1, 1.2, 1.3, 1.4};
     static const double dense[4][2] = {{0.23, 0.44}, {0.16, 0.45}, {0.13, 0.42}, {0.10, 0.38}};
     static const double p626[4][2] = {{0.25, 0.44}, {0.19, 0.44}, {0.15, 0.40}, {0.11, 0.36}};

@@ -1,5 +1,5 @@
 #pragma once
-// analysis/ owns every statistic of an equilibrated packing (SPEC section 7). It reads a
+// analysis/ owns every statistic of an equilibrated packing (MODEL.md section 7). It reads a
 // Packing and returns numbers; it may call geometry/ and contact/.
 #include "geometry/packing.hpp"
 #include "geometry/steinhardt.hpp"
@@ -11,7 +11,7 @@
 
 namespace granpack::analysis {
 
-/// A reference point of the (Q4_loc, Q6_loc) plane used to classify spheres (SPEC section 7).
+/// A reference point of the (Q4_loc, Q6_loc) plane used to classify spheres (MODEL.md section 7).
 struct OrderReference {
     std::string name;
     double Q4 = 0.0;
@@ -19,7 +19,7 @@ struct OrderReference {
 };
 
 /// fcc (0.191, 0.574), hcp (0.097, 0.485) and, when d_c is one of 1.1, 1.2, 1.3, 1.4 a, the
-/// three most frequent disordered pairs of SPEC section 7 ("disordered_dense",
+/// three most frequent disordered pairs of MODEL.md section 7 ("disordered_dense",
 /// "disordered_phi0.626", "disordered_phi0.596").
 std::vector<OrderReference> builtin_order_references(double dc);
 
@@ -32,7 +32,7 @@ struct BondOrderOptions {
     std::vector<OrderReference> references; ///< further (Q4, Q6) pairs
 };
 
-/// Steinhardt bond-orientational order of all spheres (treatment I), SPEC section 7.
+/// Steinhardt bond-orientational order of all spheres (treatment I), MODEL.md section 7.
 struct BondOrder {
     double dc = 0.0;        ///< a
     int n = 0;              ///< spheres

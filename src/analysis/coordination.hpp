@@ -1,5 +1,5 @@
 #pragma once
-// analysis/ owns every statistic of an equilibrated packing (SPEC section 7). It reads a
+// analysis/ owns every statistic of an equilibrated packing (MODEL.md section 7). It reads a
 // Packing and returns numbers; it may call geometry/ and contact/.
 #include "analysis/backbone.hpp"
 
@@ -7,7 +7,7 @@
 
 namespace granpack::analysis {
 
-/// Coordination of treatment I (SPEC section 7): rattlers stay where they are but count in
+/// Coordination of treatment I (MODEL.md section 7): rattlers stay where they are but count in
 /// x_0, and the rare contacts with or between rattlers are ignored.
 struct Coordination {
     int n = 0;           ///< spheres

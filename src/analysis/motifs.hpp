@@ -1,5 +1,5 @@
 #pragma once
-// analysis/ owns every statistic of an equilibrated packing (SPEC section 7). It reads a
+// analysis/ owns every statistic of an equilibrated packing (MODEL.md section 7). It reads a
 // Packing and returns numbers; it may call geometry/ and contact/.
 #include "analysis/backbone.hpp"
 
@@ -8,7 +8,7 @@
 namespace granpack::analysis {
 
 /// Small cliques of the backbone contact graph (vertices: backbone spheres; edges: backbone
-/// contacts). SPEC section 7, "Motifs".
+/// contacts). MODEL.md section 7, "Motifs".
 struct Motifs {
     int n_backbone = 0;
     long triangles = 0; ///< 3-cliques
@@ -41,7 +41,7 @@ struct Divalent {
     int beyond_coulomb = 0;         ///< spheres with tan alpha > mu (1 + 1e-6): not at rest
     double mean_force = 0.0;        ///< mean of `force`, P a^2
     double mean_force_over_N = 0.0; ///< mean_force / <N> (all backbone contacts)
-    int touching_pairs = 0;         ///< backbone contacts joining two divalent spheres (SPEC: 0)
+    int touching_pairs = 0; ///< backbone contacts joining two divalent spheres (MODEL.md: 0)
 };
 Divalent divalent_spheres(const Packing& p, const Backbone& b);
 

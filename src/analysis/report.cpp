@@ -83,7 +83,7 @@ json analyze(const Packing& p, const Options& opt, const TreatmentII* t2) {
     j["x0"] = c.x0;
     j["z_all"] = c.z_all;
     j["coordination"] = {{"x_i", c.x}, {"contacts_with_rattlers", c.contacts_with_rattlers}};
-    // Guard of SPEC section 7: a frictionless backbone is at least isostatic.
+    // Guard of MODEL.md section 7: a frictionless backbone is at least isostatic.
     j["frictionless_guard_ok"] = !p.material.frictionless() || b.n_rattlers == n || c.z_star >= 6.0;
 
     const ForceStatistics f = force_statistics(p, b, opt.forces);
@@ -99,7 +99,7 @@ json analyze(const Packing& p, const Options& opt, const TreatmentII* t2) {
     jf["pressure_z_phi_N"] = f.pressure_z_phi_N;
     jf["pressure_check"] = s.pressure() != 0.0 ? f.pressure_z_phi_N / s.pressure() - 1.0 : 0.0;
     if (opt.curves) jf["P_f"] = {{"f", f.f}, {"P", f.P_f}, {"bin_width", f.bin_width}};
-    // Rigid-limit density increment (SPEC section 7), z the global z of the backbone.
+    // Rigid-limit density increment (MODEL.md section 7), z the global z of the backbone.
     j["delta_phi_rigid"] = c.z > 0.0 ? std::pow(3.0, 5.0 / 3.0) * std::cbrt(p.phi()) * f.all.Z_5_3 *
                                            std::pow(M_PI / c.z, 2.0 / 3.0) / p.material.kappa
                                      : 0.0;

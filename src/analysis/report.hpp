@@ -1,5 +1,5 @@
 #pragma once
-// analysis/ owns every statistic of an equilibrated packing (SPEC section 7). It reads a
+// analysis/ owns every statistic of an equilibrated packing (MODEL.md section 7). It reads a
 // Packing and returns numbers; it may call geometry/ and contact/.
 #include "analysis/bond_order.hpp"
 #include "analysis/forces.hpp"
@@ -12,7 +12,7 @@
 
 namespace granpack::analysis {
 
-/// Everything `analyze` needs to know; defaults follow SPEC section 7. Lengths in a.
+/// Everything `analyze` needs to know; defaults follow MODEL.md section 7. Lengths in a.
 struct Options {
     double rattler_tolerance = 1e-4;                  ///< forces below tol <N> do not hold a sphere
     int min_contacts = 0;                             ///< 0: 4 frictionless, 2 frictional

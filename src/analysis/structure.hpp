@@ -1,5 +1,5 @@
 #pragma once
-// analysis/ owns every statistic of an equilibrated packing (SPEC section 7). It reads a
+// analysis/ owns every statistic of an equilibrated packing (MODEL.md section 7). It reads a
 // Packing and returns numbers; it may call geometry/ and contact/.
 #include "geometry/packing.hpp"
 

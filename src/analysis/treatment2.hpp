@@ -1,5 +1,5 @@
 #pragma once
-// analysis/ owns every statistic of an equilibrated packing (SPEC section 7). It reads a
+// analysis/ owns every statistic of an equilibrated packing (MODEL.md section 7). It reads a
 // Packing and returns numbers; it may call geometry/ and contact/.
 #include "analysis/backbone.hpp"
 
@@ -7,7 +7,7 @@
 
 namespace granpack::analysis {
 
-/// The outcome of treatment II of the rattlers (SPEC section 7), an input of analyze(): the
+/// The outcome of treatment II of the rattlers (MODEL.md section 7), an input of analyze(): the
 /// dynamics that moves the rattlers onto the backbone runs in protocol::treatment_II; what
 /// it leaves is counted here (count_treatment_II), so analysis/ only reads packings.
 struct TreatmentII {

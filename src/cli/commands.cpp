@@ -42,16 +42,17 @@ struct PrepareArgs {
 struct AnalyzeArgs {
     std::vector<std::string> files;
     bool json = false;
-    double tolerance = 1e-4;
+    // Defaults are analysis::Options' own (one declaration).
+    double tolerance = analysis::Options{}.rattler_tolerance;
     std::vector<std::string> treatments{"I", "III"};
-    std::vector<double> dc{1.1, 1.2, 1.3, 1.35, 1.4};
-    double fit_hmax = 0.05;
+    std::vector<double> dc = analysis::Options{}.dc;
+    double fit_hmax = analysis::Options{}.fit_h_max;
     bool rigidity = false;
     bool curves = false;
     bool divalent_list = false;
     std::string format = "auto";
     // For imported LAMMPS dumps: the material and load they stand for.
-    double kappa = 39000.0, mu = 0.0, nu = 0.3, P_kPa = 10.0;
+    double kappa = Material{}.kappa, mu = Material{}.mu, nu = Material{}.nu, P_kPa = 10.0;
     std::string mu_text;
 } analyze_args;
 
@@ -361,7 +362,7 @@ void add_prepare(CLI::App& app) {
     for (const auto& n : protocol::builtin_recipe_names())
         states += " " + n;
     prepare_cmd = app.add_subcommand("prepare", "Prepare an equilibrated packing: a state of "
-                                                "SPEC section 6 or a recipe file (TOML)");
+                                                "MODEL.md section 6 or a recipe file (TOML)");
     prepare_cmd
         ->add_option("state", a.state, "shipped state (" + states.substr(1) + ") or a recipe.toml")
         ->required();
@@ -389,7 +390,7 @@ void add_prepare(CLI::App& app) {
 void add_analyze(CLI::App& app) {
     auto& a = analyze_args;
     analyze_cmd = app.add_subcommand("analyze", "Analyse packing files (granpack HDF5 or LAMMPS "
-                                                "text dumps): SPEC section 7");
+                                                "text dumps): MODEL.md section 7");
     analyze_cmd->add_option("files", a.files, "packing files")->required();
     analyze_cmd->add_flag("--json", a.json,
                           "print JSON (docs/ANALYSIS.md); several files: "

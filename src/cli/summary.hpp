@@ -9,7 +9,7 @@
 
 namespace granpack::cli {
 
-/// Each SPEC section 4 criterion of the packing: value, threshold, met.
+/// Each MODEL.md section 4 criterion of the packing: value, threshold, met.
 nlohmann::json equilibrium_json(const Packing& p);
 
 /// A readable summary of an analysis report (analysis::analyze plus "equilibrium", and

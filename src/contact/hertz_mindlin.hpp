@@ -1,5 +1,5 @@
 #pragma once
-// contact/ owns the contact law of SPEC section 2 (Hertz, normal viscosity, Mindlin tangential
+// contact/ owns the contact law of MODEL.md section 2 (Hertz, normal viscosity, Mindlin tangential
 // spring with Walton rescaling, Coulomb, transport with the contact), the contacts a packing's
 // overlaps imply and the stress of its contact forces. It calls only geometry/.
 // The force loop in md/engine.cpp is its one caller in the dynamics; tests call it directly.
@@ -185,7 +185,7 @@ struct Geometry {
     return out;
 }
 
-/// One step of the contact law over a time step dt (SPEC section 2). Updates `hist`.
+/// One step of the contact law over a time step dt (MODEL.md section 2). Updates `hist`.
 /// Order: transport of T with the contact (rolling + pivoting, finite rotations), Walton
 /// rescaling if the deflection decreased, elastic increment K_T du_T, Coulomb projection.
 [[gnu::always_inline]] inline Force evaluate(const Law& law, const PairState& s, double dt,

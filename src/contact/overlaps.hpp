@@ -1,5 +1,5 @@
 #pragma once
-// contact/ owns the contact law of SPEC section 2 (Hertz, normal viscosity, Mindlin tangential
+// contact/ owns the contact law of MODEL.md section 2 (Hertz, normal viscosity, Mindlin tangential
 // spring with Walton rescaling, Coulomb, transport with the contact), the contacts a packing's
 // overlaps imply and the stress of its contact forces. It calls only geometry/.
 #include "geometry/packing.hpp"

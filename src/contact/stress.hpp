@@ -1,5 +1,5 @@
 #pragma once
-// contact/ owns the contact law of SPEC section 2 (Hertz, normal viscosity, Mindlin tangential
+// contact/ owns the contact law of MODEL.md section 2 (Hertz, normal viscosity, Mindlin tangential
 // spring with Walton rescaling, Coulomb, transport with the contact), the contacts a packing's
 // overlaps imply and the stress of its contact forces. It calls only geometry/.
 #include "geometry/packing.hpp"
@@ -16,7 +16,7 @@ struct Stress {
     double pressure() const { return total().trace() / 3.0; }
 };
 
-/// sigma_ab = (1/Omega)[sum_i m v_i^a v_i^b + sum_{i<j} F_ij^a r_ij^b] (SPEC section 3). The
+/// sigma_ab = (1/Omega)[sum_i m v_i^a v_i^b + sum_{i<j} F_ij^a r_ij^b] (MODEL.md section 3). The
 /// one routine that turns sums into a stress: the cell controller (md/), the equilibrium
 /// detector, the analysis report and the tests all go through it. It lives below md/ and
 /// analysis/ so that analysis/ reads stresses without depending on the dynamics.

@@ -1,4 +1,4 @@
-// edmd/ owns event-driven hard-sphere dynamics (SPEC section 5) and its stages.
+// edmd/ owns event-driven hard-sphere dynamics (MODEL.md section 5) and its stages.
 // It may call geometry/ only.
 #include "edmd/stages.hpp"
 

@@ -1,5 +1,5 @@
 #pragma once
-// edmd/ owns event-driven hard-sphere dynamics (SPEC section 5) and its stages.
+// edmd/ owns event-driven hard-sphere dynamics (MODEL.md section 5) and its stages.
 // It may call geometry/ only.
 #include "geometry/packing.hpp"
 
@@ -8,7 +8,7 @@
 
 namespace granpack::edmd {
 
-// Stages of the preparation recipes (SPEC sections 5 and 6), as plain functions that transform
+// Stages of the preparation recipes (MODEL.md sections 5 and 6), as plain functions that transform
 // a Packing and return what they measured. Conventions for every result below:
 // - "collisions per sphere" is N_coll / n, total collisions over the number of spheres, the
 //   convention of LS codes and, by its counts, of the paper (each sphere takes part in twice
@@ -30,7 +30,7 @@ struct Window {
 
 struct MeltOptions {
     double q6_liquid = 0.05;  ///< stop once the global Q6 falls below this
-    double bond_cutoff = 1.4; ///< d_c of the bonds entering Q6 (a), SPEC section 7
+    double bond_cutoff = 1.4; ///< d_c of the bonds entering Q6 (a), MODEL.md section 7
     double check_every = 5.0; ///< collisions per sphere between two Q6 evaluations
     double min_collisions_per_sphere = 0.0;
     double max_collisions_per_sphere = 5000.0; ///< give up (melted = false) beyond this
@@ -52,13 +52,13 @@ struct MixResult {
     Window run;
     bool drew_velocities = false; ///< true if p had no kinetic energy and Maxwell was drawn
 };
-/// "Mixing" (SPEC section 5): elastic hard-sphere dynamics at fixed volume for a given number
+/// "Mixing" (MODEL.md section 5): elastic hard-sphere dynamics at fixed volume for a given number
 /// of collisions per sphere. If p has no kinetic energy (a packing from MD), Maxwell velocities
 /// at kT = 1 (m a^2/tau^2) are drawn from `seed` first; otherwise p's velocities are used.
 MixResult mix(Packing& p, double collisions_per_sphere, std::uint64_t seed);
 
 struct GrowOptions {
-    double gamma = 1e-2;               ///< (d sigma/dt)/v_rms, SPEC section 5
+    double gamma = 1e-2;               ///< (d sigma/dt)/v_rms, MODEL.md section 5
     double target_phi = 0.61;          ///< stop when the solid fraction reaches it
     double max_reduced_pressure = 1e6; ///< ... or when Z over a window exceeds this (jammed)
     /// Velocities are rescaled to the initial v_rms, restoring gamma, after every this many
@@ -96,7 +96,7 @@ struct GrowResult {
     std::vector<PhiInterval> intervals; ///< between consecutive phi_edges
     std::vector<GrowSample> history;
 };
-/// Lubachevsky-Stillinger compression (SPEC section 5) at fixed cell: all radii grow in
+/// Lubachevsky-Stillinger compression (MODEL.md section 5) at fixed cell: all radii grow in
 /// proportion with d sigma/dt = gamma v_rms (sigma the mean diameter, v_rms the initial
 /// mass-weighted rms speed, restored at every rescale). p needs velocities (kinetic energy
 /// > 0). At the end p holds the grown configuration, rescaled to the initial radii unless

@@ -12,7 +12,7 @@
 namespace granpack {
 
 /// Material and loading in reduced units: diameter a = 1, mass m = 1 (for a = 1), target
-/// pressure P = 1, time unit tau = sqrt(m / (a P)). SPEC section 1.
+/// pressure P = 1, time unit tau = sqrt(m / (a P)). MODEL.md section 1.
 struct Material {
     double kappa = 39000.0; ///< stiffness number (Et/P)^(2/3); Et = kappa^1.5 in units of P
     double nu = 0.3;        ///< Poisson ratio

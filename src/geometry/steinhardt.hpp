@@ -45,7 +45,7 @@ double steinhardt(const std::array<std::complex<double>, M>& q) {
     return std::sqrt(4.0 * M_PI / (2.0 * l + 1.0) * norm2_full(q));
 }
 
-/// Global Steinhardt order Q_l (even l <= 12, SPEC section 7): q_lm = mean of Y_lm(d/r) over
+/// Global Steinhardt order Q_l (even l <= 12, MODEL.md section 7): q_lm = mean of Y_lm(d/r) over
 /// the bonds, summed in their order, Q_l = [4 pi/(2l+1) sum_m |q_lm|^2]^(1/2). Even l: Y_lm(-n)
 /// = Y_lm(n), so each bond counts once whatever its orientation. Returns 0 without bonds.
 double global_bond_order(const std::vector<Pair>& bonds, int l);

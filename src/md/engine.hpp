@@ -47,7 +47,7 @@ struct Modes {
 /// stability range of the damped leapfrog (about 0.8 at zeta ~ 1).
 double time_step(const Packing& p, double factor);
 
-/// Soft-sphere dynamics of a Packing in a stress-controlled periodic cell (SPEC sections 2-3).
+/// Soft-sphere dynamics of a Packing in a stress-controlled periodic cell (MODEL.md sections 2-3).
 ///
 /// Scheme: leapfrog (kick-drift) in scaled coordinates, m s'' = L^-1 F, with the cell
 /// equation M L_a'' = (Omega/L_a)(sigma_aa - Sigma) integrated the same way. Leapfrog is

@@ -8,7 +8,7 @@
 
 namespace granpack::md {
 
-/// Thresholds of SPEC section 4, in reduced units (P = a = 1).
+/// Thresholds of MODEL.md section 4, in reduced units (P = a = 1).
 struct EquilibriumThresholds {
     double force = 1e-4;   ///< net elastic force on every sphere, P a^2
     double moment = 1e-4;  ///< net elastic moment on every sphere, P a^3 (ours)
@@ -33,7 +33,7 @@ struct EquilibriumReport {
     const Criterion& get(const std::string& name) const;
 };
 
-/// Evaluate every criterion of SPEC section 4 from the packing's contacts (elastic forces
+/// Evaluate every criterion of MODEL.md section 4 from the packing's contacts (elastic forces
 /// only) and velocities.
 EquilibriumReport check_equilibrium(const Packing& p, const EquilibriumThresholds& t = {});
 

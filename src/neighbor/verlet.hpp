@@ -24,7 +24,7 @@ class VerletList {
     void seed_history(const std::vector<ContactState>& contacts);
     /// True when some pair not listed could now be in contact: the largest scaled
     /// displacement since the build, measured in the current cell, and the cell's own
-    /// shrinkage, could have eaten the skin. SPEC: rebuilds include the cell's deformation.
+    /// shrinkage, could have eaten the skin. MODEL.md: rebuilds include the cell's deformation.
     bool needs_rebuild(const Cell& cell, const std::vector<Vec3>& r) const;
 
     std::size_t pairs() const { return nbr.size(); }

@@ -1,4 +1,4 @@
-// protocol/ owns the assembling procedures of SPEC section 6 as recipes of stages, and the
+// protocol/ owns the assembling procedures of MODEL.md section 6 as recipes of stages, and the
 // numerical experiments that drive a packing (the divalent stability test of appendix D).
 #include "protocol/divalent_test.hpp"
 

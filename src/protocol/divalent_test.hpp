@@ -1,5 +1,5 @@
 #pragma once
-// protocol/ owns the assembling procedures of SPEC section 6 as recipes of stages, and the
+// protocol/ owns the assembling procedures of MODEL.md section 6 as recipes of stages, and the
 // numerical experiments that drive a packing (treatment II, the divalent test of appendix D).
 // It may call every layer below it: geometry/, contact/, md/, edmd/, analysis/, rigidity/.
 #include "geometry/packing.hpp"
@@ -10,7 +10,7 @@
 
 namespace granpack::protocol {
 
-/// The stability test of the divalent rolling mechanisms (SPEC section 7, the paper's appendix
+/// The stability test of the divalent rolling mechanisms (MODEL.md section 7, the paper's appendix
 /// D). Each selected divalent backbone sphere i (touching j and k) is given its mechanism
 /// velocity, v_i = w0 D t and Omega_i = 2 w0 e, which rolls it without sliding on both
 /// neighbours; w0 is set by the centrifugal force of that motion, 2 m w0^2 D = c |F_ij|, with c

@@ -1,5 +1,5 @@
 #pragma once
-// protocol/ owns the assembling procedures of SPEC section 6: recipes made of stages that
+// protocol/ owns the assembling procedures of MODEL.md section 6: recipes made of stages that
 // transform a Packing. It may call geometry/, md/, edmd/ and analysis/, never io/.
 //
 // The run parameters, declared once in parameters.def: everything else (the struct, its JSON,

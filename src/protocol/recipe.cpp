@@ -209,7 +209,7 @@ RecipeResult equilibrate(const RecipeParams& params, Packing& p, const Hooks& ho
                      probe_steps)
                 done = true;
         } else if (static_met) {
-            // Velocities to zero (SPEC 4); every criterion, kinetic energy included, must then
+            // Velocities to zero (MODEL.md §4); every criterion, kinetic energy included, must then
             // survive probe_time of the dynamics that follows.
             for (auto& x : p.v)
                 x.setZero();

@@ -1,5 +1,5 @@
 #pragma once
-// protocol/ owns the assembling procedures of SPEC section 6: recipes made of stages that
+// protocol/ owns the assembling procedures of MODEL.md section 6: recipes made of stages that
 // transform a Packing. It may call geometry/, md/, edmd/ and analysis/, never io/ (files are
 // written by the caller through the checkpoint hook).
 #include "geometry/packing.hpp"
@@ -15,7 +15,7 @@
 
 namespace granpack::protocol {
 
-/// One stage: its kind and its own fields (SPEC section 6 vocabulary).
+/// One stage: its kind and its own fields (MODEL.md section 6 vocabulary).
 struct StageSpec {
     std::string kind;
     nlohmann::json fields = nlohmann::json::object(); ///< checked against the kind's schema
@@ -36,7 +36,7 @@ struct Recipe {
     nlohmann::json to_json() const;
 };
 
-/// Names of the recipes shipped with granpack (SPEC section 6).
+/// Names of the recipes shipped with granpack (MODEL.md section 6).
 std::vector<std::string> builtin_recipe_names();
 /// A shipped recipe by name, or a TOML file by path; throws RecipeError.
 Recipe load_recipe(const std::string& name_or_path);
@@ -76,7 +76,7 @@ struct RecipeResult {
 RecipeResult run_recipe(const Recipe& recipe, const RecipeParams& params, Packing& p,
                         const Hooks& hooks);
 
-/// The equilibrate stage alone: stress-controlled MD until every SPEC section 4 criterion
+/// The equilibrate stage alone: stress-controlled MD until every MODEL.md section 4 criterion
 /// holds and still holds `probe_time` after the velocities were set to zero.
 RecipeResult equilibrate(const RecipeParams& params, Packing& p, const Hooks& hooks);
 

@@ -80,7 +80,7 @@ void set_material(Packing& p, const RecipeParams& q) {
     p.material.kappa = q.kappa_value();
     p.pressure_kPa = q.P_kPa;
     p.pressure_target = 1.0;
-    // A lower friction applies at once (SPEC 2): project T onto the new Coulomb circle.
+    // A lower friction applies at once (MODEL.md §2): project T onto the new Coulomb circle.
     if (std::isfinite(q.mu))
         for (auto& c : p.contacts) {
             const double Tmax = q.mu * c.N;

@@ -1,5 +1,5 @@
 #pragma once
-// protocol/ owns the assembling procedures of SPEC section 6: recipes made of stages that
+// protocol/ owns the assembling procedures of MODEL.md section 6: recipes made of stages that
 // transform a Packing. It may call geometry/, md/, edmd/ and analysis/, never io/.
 //
 // Typed stages behind one registry: every stage kind lives in its own file under stages/
@@ -69,7 +69,7 @@ StageSpec make_stage(const std::string& kind, const nlohmann::json& fields,
                      const std::string& where);
 
 /// Material and loading of the set and equilibrate stages: mu, zeta, nu, kappa, P on the
-/// packing, and a lower friction projected at once (SPEC 2).
+/// packing, and a lower friction projected at once (MODEL.md §2).
 void set_material(Packing& p, const RecipeParams& q);
 
 /// The markdown table of docs/STAGES.md.

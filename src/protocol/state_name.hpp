@@ -1,6 +1,6 @@
 #pragma once
-// protocol/ owns the assembling procedures of SPEC section 6 as recipes of stages, and the names
-// of the states they make. It may call every layer below it (never io/).
+// protocol/ owns the assembling procedures of MODEL.md section 6 as recipes of stages, and the
+// names of the states they make. It may call every layer below it (never io/).
 #include <string>
 
 namespace granpack::protocol {

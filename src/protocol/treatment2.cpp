@@ -21,7 +21,7 @@ TreatmentII treatment_II(const Packing& p, const Backbone& b, const TreatmentIIO
     t.x0 = b.x0;
     t.packing = p;
     Packing& q = t.packing;
-    q.material.mu = 0.0; // frictionless dynamics (SPEC section 7)
+    q.material.mu = 0.0; // frictionless dynamics (MODEL.md section 7)
     q.v.assign(q.size(), Vec3::Zero());
     q.omega.assign(q.size(), Vec3::Zero());
     q.cell.Ldot = Vec3::Zero();

@@ -1,5 +1,5 @@
 #pragma once
-// protocol/ owns the assembling procedures of SPEC section 6 as recipes of stages, and the
+// protocol/ owns the assembling procedures of MODEL.md section 6 as recipes of stages, and the
 // numerical experiments that drive a packing (treatment II, the divalent test of appendix D).
 // It may call every layer below it: geometry/, contact/, md/, edmd/, analysis/, rigidity/.
 #include "analysis/backbone.hpp"
@@ -10,7 +10,7 @@
 
 namespace granpack::protocol {
 
-/// Treatment II of the rattlers (SPEC section 7): the backbone is frozen, every rattler is
+/// Treatment II of the rattlers (MODEL.md section 7): the backbone is frozen, every rattler is
 /// pushed at once by a small constant force of random isotropic direction, and frictionless
 /// damped soft-sphere dynamics (md::Engine, fixed cell) runs until each rattler rests on 3
 /// (or more) contacts with the backbone or with rattlers already at rest; a resting rattler

@@ -522,7 +522,7 @@ the contact network). format overrides the extension.)");
 
     m.def(
         "recipes", [] { return protocol::builtin_recipe_names(); },
-        "Names of the recipes shipped with granpack (recipes/*.toml, SPEC section 6).");
+        "Names of the recipes shipped with granpack (recipes/*.toml, MODEL.md section 6).");
 
     m.def(
         "recipe_defaults",
@@ -606,7 +606,7 @@ values out of range raise ValueError naming them.)");
         R"(equilibrate(packing, recipe="A", progress=None, **overrides) -> dict
 
 The equilibrate stage alone, in place: stress-controlled MD with the packing's material until
-every SPEC section 4 criterion holds, with the run-wide parameters of `recipe` overridden by
+every MODEL.md section 4 criterion holds, with the run-wide parameters of `recipe` overridden by
 keyword (max_time, I_max, probe_time, ...).)");
 
     m.def(

@@ -1,4 +1,4 @@
-# rigidity/ owns the statics of the contact network (SPEC section 7, "Rigidity and stiffness"):
+# rigidity/ owns the statics of the contact network (MODEL.md section 7, "Rigidity and stiffness"):
 # rigidity matrix, ranks by SuiteSparseQR, mechanisms, stiffness matrices, CHOLMOD stability.
 find_library(GRANPACK_SPQR_LIBRARY spqr REQUIRED)
 find_library(GRANPACK_CHOLMOD_LIBRARY cholmod REQUIRED)

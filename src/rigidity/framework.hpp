@@ -1,5 +1,5 @@
 #pragma once
-// rigidity/ owns the statics of the contact network (SPEC section 7): rigidity matrix, ranks,
+// rigidity/ owns the statics of the contact network (MODEL.md section 7): rigidity matrix, ranks,
 // mechanisms, stiffness and stability. It may call geometry/, contact/ and analysis/backbone.
 #include "analysis/backbone.hpp"
 #include "geometry/packing.hpp"
@@ -16,7 +16,7 @@ using SparseMatrix = Eigen::SparseMatrix<double>; ///< column-major, int indices
 /// Columns (paper II.B): per free sphere the translation u~ (3, units a) then, with friction,
 /// the rotation dtheta (3, radians); then the three diagonal cell strains eps_a = -dL_a/L_a
 /// (dimensionless, compression positive) when `strains`. Rows: per contact the relative
-/// displacement du_ij of i with respect to j at the contact point (SPEC section 2, units a):
+/// displacement du_ij of i with respect to j at the contact point (MODEL.md section 2, units a):
 /// with friction its normal and two tangential components, without friction the normal one.
 struct Framework {
     bool friction = true;          ///< 3 rows per contact and rotation columns (mu > 0)
@@ -65,7 +65,7 @@ ContactGeometry contact_geometry(const Packing& p, const ContactState& c);
 void tangent_basis(const Vec3& n, Vec3& t1, Vec3& t2);
 
 /// The rigidity matrix G (rows x N_f): G q = du, the contacts' relative displacements for the
-/// degrees of freedom q (paper eq. 10, SPEC section 2):
+/// degrees of freedom q (paper eq. 10, MODEL.md section 2):
 ///   du_ij = u~_i + dtheta_i x R_i n - u~_j + dtheta_j x R_j n + eps . r_ij.
 /// Row order per contact: n, t1, t2 of tangent_basis(n).
 SparseMatrix rigidity_matrix(const Packing& p, const Framework& f);

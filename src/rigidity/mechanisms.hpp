@@ -1,5 +1,5 @@
 #pragma once
-// rigidity/ owns the statics of the contact network (SPEC section 7): rigidity matrix, ranks,
+// rigidity/ owns the statics of the contact network (MODEL.md section 7): rigidity matrix, ranks,
 // mechanisms, stiffness and stability. It may call geometry/, contact/ and analysis/backbone.
 #include "rigidity/framework.hpp"
 
@@ -9,7 +9,7 @@
 
 namespace granpack::rigidity {
 
-/// Free rolling of a divalent sphere i touching j and k (SPEC section 7, paper appendix D),
+/// Free rolling of a divalent sphere i touching j and k (MODEL.md section 7, paper appendix D),
 /// per unit w0: Omega_i = 2 e, v_i = D t, e = (n_ik - n_ij)/|n_ik - n_ij|, t along n_ij x n_ik,
 /// D = 2 R_i sqrt(1 - (e.n_ij)^2) (= a sqrt(1 - (e.n_ij)^2) for equal spheres). Both contact
 /// points are then at rest: the sphere rolls without sliding on its two fixed neighbours.
@@ -33,7 +33,7 @@ struct DivalentMechanism {
 /// 2. The core left behind: 3 trivial translations when no sphere is fixed (if the core is
 ///    empty, the 3 strains alone), plus one rolling mechanism per divalent core sphere, each
 ///    verified to lie in ker G numerically. Its other degrees of freedom are taken as blocked:
-///    that is the claim of SPEC section 7 which `identity_holds` tests.
+///    that is the claim of MODEL.md section 7 which `identity_holds` tests.
 struct MechanismCount {
     int trivial = 0;                  ///< 3 translations (or the 3 free strains of an empty core)
     int divalent = 0;                 ///< divalent core spheres whose mechanism is in ker G

@@ -1,5 +1,5 @@
 #pragma once
-// rigidity/ owns the statics of the contact network (SPEC section 7): rigidity matrix, ranks,
+// rigidity/ owns the statics of the contact network (MODEL.md section 7): rigidity matrix, ranks,
 // mechanisms, stiffness and stability. It may call geometry/, contact/ and analysis/backbone.
 //
 // Synthetic contact networks with known structure, for the tests and the benchmark of this

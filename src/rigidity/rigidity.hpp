@@ -1,5 +1,5 @@
 #pragma once
-// rigidity/ owns the statics of the contact network (SPEC section 7): rigidity matrix, ranks,
+// rigidity/ owns the statics of the contact network (MODEL.md section 7): rigidity matrix, ranks,
 // mechanisms, stiffness and stability. It may call geometry/, contact/ and analysis/backbone.
 #include "rigidity/framework.hpp"
 #include "rigidity/mechanisms.hpp"
@@ -65,7 +65,7 @@ struct Report {
     double stiffness_seconds = 0.0; ///< assembling K1, K2 and both factorisations
 };
 
-/// The rigidity analysis of SPEC section 7 on a packing with its contact list.
+/// The rigidity analysis of MODEL.md section 7 on a packing with its contact list.
 Report analyze(const Packing& p, const Options& o = {});
 
 /// {"rigidity": {...}}: every key documented in docs/RIGIDITY.md.

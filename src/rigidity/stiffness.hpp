@@ -1,5 +1,5 @@
 #pragma once
-// rigidity/ owns the statics of the contact network (SPEC section 7): rigidity matrix, ranks,
+// rigidity/ owns the statics of the contact network (MODEL.md section 7): rigidity matrix, ranks,
 // mechanisms, stiffness and stability. It may call geometry/, contact/ and analysis/backbone.
 #include "rigidity/mechanisms.hpp"
 #include "rigidity/suitesparse.hpp"
@@ -16,7 +16,7 @@ Eigen::VectorXd contact_stiffness(const Packing& p, const Framework& f);
 /// Constitutive stiffness K1 = G^T diag(K) G (N_f x N_f, symmetric positive semi-definite).
 SparseMatrix constitutive_stiffness(const SparseMatrix& G, const Eigen::VectorXd& K);
 
-/// Geometric stiffness K2 (SPEC section 7, paper appendix B): minus the derivative of the
+/// Geometric stiffness K2 (MODEL.md section 7, paper appendix B): minus the derivative of the
 /// generalised contact forces (forces on u~, moments on dtheta, -sum F_a r_a on eps_a) due to
 /// the change of geometry at fixed contact springs: dn = (1/r)(1 - nn) dr_ij,
 /// dF = N dn + dT2, dT2 = -[T . dr_ij] n / r + 1/2 [(dtheta_i + dtheta_j) . n] (n x T),
@@ -26,7 +26,7 @@ SparseMatrix constitutive_stiffness(const SparseMatrix& G, const Eigen::VectorXd
 /// external pressure (the P dOmega term on the strains) is not included.
 SparseMatrix geometric_stiffness(const Packing& p, const Framework& f);
 
-/// Stability by Cholesky (SPEC section 7): the trivial translations removed by holding the
+/// Stability by Cholesky (MODEL.md section 7): the trivial translations removed by holding the
 /// translation of one free sphere (the one with the largest diagonal stiffness) when no sphere is
 /// fixed, and each divalent rolling mechanism blocked by a penalty lambda v v^T / |v|^2, lambda the
 /// largest diagonal entry of the matrix tested.

@@ -1,4 +1,4 @@
-// Stage `equilibrate`: stress-controlled MD to the SPEC section 4 criteria.
+// Stage `equilibrate`: stress-controlled MD to the MODEL.md section 4 criteria.
 #include "protocol/stage.hpp"
 
 #include <algorithm>
@@ -27,7 +27,7 @@ const StageKind& stage_equilibrate() {
     static const StageKind k{
         "equilibrate",
         "Stress-controlled MD at the run's material and loading (or this stage's) until every "
-        "SPEC section 4 criterion holds and still holds `probe_time` after the velocities were "
+        "MODEL.md section 4 criterion holds and still holds `probe_time` after the velocities were "
         "set to zero; fails past `max_time`.",
         {},
         {Scope::material, Scope::loading},

@@ -37,7 +37,7 @@ const StageKind& stage_grow() {
     static const edmd::GrowOptions defaults;
     static const StageKind k{
         "grow",
-        "Lubachevsky-Stillinger compression (SPEC section 5): all radii grow at "
+        "Lubachevsky-Stillinger compression (MODEL.md section 5): all radii grow at "
         "d sigma/dt = `gamma` v_rms until Phi = `phi` or the reduced pressure exceeds "
         "`max_pressure` (jammed); radii are then scaled back to 1/2. The record counts the "
         "collisions per sphere in each Phi interval (0.49, 0.58, 0.61).",

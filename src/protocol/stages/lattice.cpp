@@ -1,4 +1,4 @@
-// Stage `lattice`: the start of a recipe without a source (SPEC section 6).
+// Stage `lattice`: the start of a recipe without a source (MODEL.md section 6).
 #include "geometry/lattice.hpp"
 #include "protocol/stage.hpp"
 

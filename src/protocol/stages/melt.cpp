@@ -39,7 +39,7 @@ const StageKind& stage_melt() {
     static const edmd::MeltOptions defaults;
     static const StageKind k{
         "melt",
-        "Elastic hard-sphere dynamics at fixed volume (SPEC section 5) until the global Q6 "
+        "Elastic hard-sphere dynamics at fixed volume (MODEL.md section 5) until the global Q6 "
         "falls below `q6` (at least three times its noise level 1/sqrt(4 n)) after at least "
         "`min_collisions` collisions per sphere; fails past `max_collisions`.",
         {stage_field("q6", "", defaults.q6_liquid, "[0, 1]", "global Q6 of the liquid"),

@@ -1,4 +1,4 @@
-// Stage `mix`: elastic hard-sphere collisions at fixed volume (SPEC section 5, "mixing").
+// Stage `mix`: elastic hard-sphere collisions at fixed volume (MODEL.md section 5, "mixing").
 #include "edmd/stages.hpp"
 #include "protocol/stage.hpp"
 

@@ -16,7 +16,8 @@ const StageKind& stage_set() {
     static const StageKind k{
         "set",
         "The material of the run (or of this stage's mu, zeta, nu) on the packing; a lower "
-        "friction projects the tangential forces onto the new Coulomb circle at once (SPEC 2).",
+        "friction projects the tangential forces onto the new Coulomb circle at once (MODEL.md "
+        "§2).",
         {},
         {Scope::material},
         apply};
