@@ -14,6 +14,12 @@ option(GRANPACK_WERROR "Treat warnings as errors" OFF)
 option(GRANPACK_NATIVE "Tune for the build machine (-march=native)" OFF)
 option(GRANPACK_TESTS "Build the test suite" ON)
 option(GRANPACK_BENCH "Build the Google Benchmark cases" ON)
+# AddressSanitizer + UndefinedBehaviorSanitizer, any error fatal (.ci/run builds build-asan/):
+# catches the out-of-bounds reads and writes, overflows and bad casts that a Release run
+# survives silently.
+option(GRANPACK_SANITIZE "Build with -fsanitize=address,undefined (-O1 -g)" OFF)
+# libFuzzer targets of fuzz/ (clang only): every layer is instrumented for coverage.
+option(GRANPACK_FUZZ "Build the libFuzzer targets of fuzz/ (needs clang)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
 if(GRANPACK_WERROR)
@@ -22,6 +28,17 @@ endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 if(GRANPACK_NATIVE)
   add_compile_options(-march=native)
+endif()
+if(GRANPACK_SANITIZE OR GRANPACK_FUZZ)
+  set(GRANPACK_SAN_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all
+                         -fno-omit-frame-pointer)
+  if(GRANPACK_FUZZ)
+    list(APPEND GRANPACK_SAN_FLAGS -fsanitize=fuzzer-no-link)
+  endif()
+  add_compile_options(${GRANPACK_SAN_FLAGS})
+  add_link_options(-fsanitize=address,undefined)
+  set(CMAKE_CXX_FLAGS_RELEASE "-O1 -g -DNDEBUG")
+  set(CMAKE_C_FLAGS_RELEASE "-O1 -g -DNDEBUG")
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -47,4 +64,7 @@ endif()
 if(GRANPACK_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
+endif()
+if(GRANPACK_FUZZ)
+  add_subdirectory(fuzz)
 endif()

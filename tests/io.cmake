@@ -2,3 +2,8 @@
 granpack_add_test(test_formats ${CMAKE_CURRENT_SOURCE_DIR}/test_formats.cpp
                   ${CMAKE_CURRENT_SOURCE_DIR}/test_lammps_dump.cpp
                   LIBS granpack_io granpack_protocol granpack_analysis)
+# io/ entry checks (issue 16): forged HDF5 files and impossible text files are refused.
+granpack_add_test(test_read_checks ${CMAKE_CURRENT_SOURCE_DIR}/test_read_checks.cpp
+                  LIBS granpack_io granpack_geometry)
+target_include_directories(test_read_checks PRIVATE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(test_read_checks PRIVATE ${HDF5_C_LIBRARIES})

@@ -4,7 +4,7 @@
 # the files granpack ships (shipped_files.cpp: scripts/, data/).
 find_package(PNG REQUIRED)
 add_library(granpack_io STATIC packing_file.cpp text_file.cpp formats.cpp lammps_dump.cpp
-                               formats_picture.cpp shipped_files.cpp)
+                               formats_picture.cpp shipped_files.cpp validate.cpp)
 target_include_directories(granpack_io PRIVATE ${HDF5_INCLUDE_DIRS})
 # analysis/ for contacts rebuilt from overlaps (io::rebuild_contacts) and the .vtu per-sphere
 # fields.

@@ -8,6 +8,7 @@
 #include "analysis/pairs.hpp"
 #include "granpack/version.hpp"
 #include "io/text_file.hpp"
+#include "io/validate.hpp"
 
 #include <fmt/format.h>
 
@@ -114,6 +115,9 @@ void finish_import(Packing& p, const std::string& path, const std::string& what)
     if (p.v.size() != n) p.v.assign(n, Vec3::Zero());
     if (p.omega.size() != n) p.omega.assign(n, Vec3::Zero());
     p.recipe = "imported from " + what + " " + path;
+    // Checked before the overlap search: a NaN or a 1e300 reaching the cell binning of
+    // analysis/ is an out-of-bounds access, not an error message.
+    validate_packing(p, path);
     rebuild_contacts(p, path);
 }
 
@@ -301,6 +305,12 @@ Imported read_lammps_data(const std::string& path, const ImportOptions& opt) {
                     rd.fail("diameter must be positive (point particles are not spheres)");
                 R.push_back(0.5 * d);
                 x.emplace_back(rd.number(t[4], "x"), rd.number(t[5], "y"), rd.number(t[6], "z"));
+                for (int a = 0; a < 3; ++a)
+                    if (far_outside(x.back()[a], lo[a], p.cell.L[a]))
+                        rd.fail(fmt::format("{} = {} lies more than {} cell lengths outside the "
+                                            "box [{}, {}]",
+                                            "xyz"[a], x.back()[a], kMaxImagesOutside, lo[a],
+                                            hi[a]));
             });
         } else if (section == "Velocities") {
             read_entries(natoms, [&](const std::vector<std::string>& t) {
@@ -446,8 +456,14 @@ Imported read_xyz(const std::string& path, const ImportOptions& opt) {
                 rd.fail("atom line has " + std::to_string(t.size()) + " columns, Properties give " +
                         std::to_string(col));
             Vec3 r;
-            for (int a = 0; a < 3; ++a)
-                r[a] = wrap_coordinate(rd.number(t[c_pos + a], "position"), 0.0, p.cell.L[a]);
+            for (int a = 0; a < 3; ++a) {
+                const double xa = rd.number(t[c_pos + a], "position");
+                if (far_outside(xa, 0.0, p.cell.L[a]))
+                    rd.fail(fmt::format("position {} = {} lies more than {} cell lengths outside "
+                                        "the Lattice [0, {}]",
+                                        "xyz"[a], xa, kMaxImagesOutside, p.cell.L[a]));
+                r[a] = wrap_coordinate(xa, 0.0, p.cell.L[a]);
+            }
             p.r.push_back(r);
             const double R = rd.number(t[c_rad], "radius");
             if (!(R > 0.0)) rd.fail("radius must be positive");

@@ -3,6 +3,7 @@
 #include "io/lammps_dump.hpp"
 
 #include "io/text_file.hpp"
+#include "io/validate.hpp"
 
 #include <algorithm>
 #include <numeric>
@@ -18,6 +19,7 @@ struct Frame {
     std::vector<long> id;
     std::vector<Vec3> x;
     std::vector<double> R;
+    std::vector<long> line; ///< the line of each atom, for errors found after the frame is read
 };
 
 bool starts_with(const std::string& s, const char* prefix) {
@@ -84,7 +86,13 @@ Frame read_frame(TextReader& rd, const std::string& first) {
         Vec3 x(rd.number(t[cx], "position"), rd.number(t[cy], "position"),
                rd.number(t[cz], "position"));
         if (scaled) x = f.lo + x.cwiseProduct(f.hi - f.lo);
+        for (int ax = 0; ax < 3; ++ax)
+            if (far_outside(x[ax], f.lo[ax], f.hi[ax] - f.lo[ax]))
+                rd.fail(fmt::format("position {} = {} lies more than {} cell lengths outside the "
+                                    "box [{}, {}]",
+                                    "xyz"[ax], x[ax], kMaxImagesOutside, f.lo[ax], f.hi[ax]));
         f.x.push_back(x);
+        f.line.push_back(rd.line_number());
         const double R =
             crad >= 0 ? rd.number(t[crad], "radius") : 0.5 * rd.number(t[cdia], "diameter");
         if (!(R > 0.0)) rd.fail("radius must be positive");
@@ -124,6 +132,13 @@ LammpsDump read_lammps_dump_snapshot(const std::string& path, const ImportOption
     std::iota(order.begin(), order.end(), 0);
     std::sort(order.begin(), order.end(),
               [&](std::size_t a, std::size_t b) { return chosen.id[a] < chosen.id[b]; });
+    for (std::size_t k = 1; k < n; ++k)
+        if (chosen.id[order[k]] == chosen.id[order[k - 1]])
+            throw FileError(fmt::format(
+                "{}:{}: atom id {} appears twice in the snapshot (first "
+                "on line {})",
+                path, std::max(chosen.line[order[k]], chosen.line[order[k - 1]]),
+                chosen.id[order[k]], std::min(chosen.line[order[k]], chosen.line[order[k - 1]])));
     // The mean diameter summed in file order (the order the dump gives, as before the move).
     double mean_d = 0.0;
     for (double R : chosen.R)
@@ -148,6 +163,8 @@ LammpsDump read_lammps_dump_snapshot(const std::string& path, const ImportOption
     p.steps = static_cast<std::uint64_t>(std::max(0L, chosen.timestep));
     p.recipe =
         "imported from LAMMPS dump " + path + " (timestep " + std::to_string(chosen.timestep) + ")";
+    // Checked before the overlap search (see io/validate.hpp).
+    validate_packing(p, path);
     rebuild_contacts(p, path);
     out.imported.tangential_forces_known = false;
     out.imported.format = Format::lammps_dump;

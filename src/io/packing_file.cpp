@@ -1,5 +1,7 @@
 #include "io/packing_file.hpp"
 
+#include "io/validate.hpp"
+
 #include "granpack/version.hpp"
 
 #include <hdf5.h>
@@ -13,6 +15,9 @@ namespace granpack::io {
 namespace {
 
 constexpr int kFormatVersion = 1;
+/// Rows beyond this are refused before any allocation (a forged extent must not exhaust the
+/// memory): 2^26 spheres or contacts, far above any packing granpack makes.
+constexpr hsize_t kMaxRows = hsize_t(1) << 26;
 
 /// Closes an HDF5 handle on scope exit.
 struct Handle {
@@ -118,20 +123,39 @@ class Reader {
         if (file_ >= 0) H5Fclose(file_);
     }
     bool has(const char* obj) const { return H5Lexists(file_, obj, H5P_DEFAULT) > 0; }
-    /// Dataset of doubles or integers with the expected column count (0: 1-D); returns rows.
+    /// Dataset of doubles or integers with the expected column count (0: 1-D) and, unless
+    /// expect_rows is -1, the expected row count; returns its rows. Type class, rank and extent
+    /// are checked before anything is read or allocated (a rank-3 dataset overflowed dims[2]).
     template <class T>
-    std::vector<T> read(const char* name, hid_t type, hsize_t cols, hsize_t& rows) const {
+    std::vector<T> read(const char* name, hid_t type, hsize_t cols, hsize_t& rows,
+                        hsize_t expect_rows = hsize_t(-1)) const {
         if (!has_path(name)) fail(name, "missing");
         Handle ds(H5Dopen2(file_, name, H5P_DEFAULT), H5Dclose);
-        if (ds < 0) fail(name, "cannot open");
+        if (ds < 0) fail(name, "cannot open (not a dataset?)");
+        {
+            Handle ftype(H5Dget_type(ds), H5Tclose);
+            check_class(name, ftype, H5Tget_class(type) == H5T_INTEGER);
+        }
         Handle space(H5Dget_space(ds), H5Sclose);
+        if (space < 0) fail(name, "cannot read its shape");
+        const std::string shape =
+            cols ? "expected shape (rows, " + std::to_string(cols) + ")" : "expected a 1-D array";
+        if (H5Sget_simple_extent_type(space) != H5S_SIMPLE)
+            fail(name, "is a scalar or empty dataspace, " + shape);
         const int rank = H5Sget_simple_extent_ndims(space);
+        if (rank != (cols ? 2 : 1)) fail(name, "has rank " + std::to_string(rank) + ", " + shape);
         hsize_t dims[2] = {0, 0};
-        H5Sget_simple_extent_dims(space, dims, nullptr);
-        if (rank != (cols ? 2 : 1) || (cols && dims[1] != cols))
-            fail(name, cols ? "expected shape (rows, " + std::to_string(cols) + ")"
-                            : std::string("expected a 1-D array"));
+        if (H5Sget_simple_extent_dims(space, dims, nullptr) != rank)
+            fail(name, "cannot read its shape");
+        if (cols && dims[1] != cols)
+            fail(name, "has " + std::to_string(dims[1]) + " columns, " + shape);
         rows = dims[0];
+        if (expect_rows != hsize_t(-1) && rows != expect_rows)
+            fail(name,
+                 "has " + std::to_string(rows) + " rows, expected " + std::to_string(expect_rows));
+        if (rows > kMaxRows)
+            fail(name, "has " + std::to_string(rows) + " rows, more than the " +
+                           std::to_string(kMaxRows) + " this reader accepts");
         std::vector<T> out(rows * (cols ? cols : 1));
         if (!out.empty() && H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
             fail(name, "cannot read");
@@ -139,10 +163,7 @@ class Reader {
     }
     std::vector<Vec3> vectors(const char* name, hsize_t expect_rows) const {
         hsize_t rows = 0;
-        const auto flat = read<double>(name, H5T_NATIVE_DOUBLE, 3, rows);
-        if (expect_rows != hsize_t(-1) && rows != expect_rows)
-            fail(name,
-                 "has " + std::to_string(rows) + " rows, expected " + std::to_string(expect_rows));
+        const auto flat = read<double>(name, H5T_NATIVE_DOUBLE, 3, rows, expect_rows);
         std::vector<Vec3> v(rows);
         for (std::size_t i = 0; i < rows; ++i)
             v[i] = Vec3(flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]);
@@ -166,18 +187,19 @@ class Reader {
     std::string attr_string(const char* obj, const char* name) const {
         Handle a(open_attr(obj, name), H5Aclose);
         Handle type(H5Aget_type(a), H5Tclose);
-        if (H5Tget_class(type) != H5T_STRING) fail(name, "is not a string");
+        if (H5Tget_class(type) != H5T_STRING) fail(attr_field(obj, name), "is not a string");
+        check_one(a, obj, name);
         if (H5Tis_variable_str(type) > 0) {
             char* s = nullptr;
             Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);
             H5Tset_size(mem, H5T_VARIABLE);
-            if (H5Aread(a, mem, &s) < 0) fail(name, "cannot read");
+            if (H5Aread(a, mem, &s) < 0) fail(attr_field(obj, name), "cannot read");
             std::string out = s ? s : "";
             H5free_memory(s);
             return out;
         }
         std::vector<char> buf(H5Tget_size(type) + 1, '\0');
-        if (H5Aread(a, type, buf.data()) < 0) fail(name, "cannot read");
+        if (H5Aread(a, type, buf.data()) < 0) fail(attr_field(obj, name), "cannot read");
         return std::string(buf.data());
     }
     [[noreturn]] void fail(const std::string& field, const std::string& why) const {
@@ -193,15 +215,46 @@ class Reader {
         }
         return H5Lexists(file_, name, H5P_DEFAULT) > 0;
     }
+    static std::string attr_field(const char* obj, const char* name) {
+        const std::string o(obj);
+        return (o == "/" ? "" : o) + "@" + name;
+    }
     hid_t open_attr(const char* obj, const char* name) const {
         if (std::string(obj) != "/" && !has_path(obj)) fail(obj, "missing group");
         if (H5Aexists_by_name(file_, obj, name, H5P_DEFAULT) <= 0)
-            fail(std::string(obj) + (std::string(obj) == "/" ? "" : "/") + "@" + name, "missing");
-        return H5Aopen_by_name(file_, obj, name, H5P_DEFAULT, H5P_DEFAULT);
+            fail(attr_field(obj, name), "missing");
+        const hid_t a = H5Aopen_by_name(file_, obj, name, H5P_DEFAULT, H5P_DEFAULT);
+        if (a < 0) fail(attr_field(obj, name), "cannot open");
+        return a;
+    }
+    /// An attribute read into one value must hold exactly one: an array of 1000 values read
+    /// into a scalar was a stack buffer overflow.
+    void check_one(hid_t a, const char* obj, const char* name) const {
+        Handle space(H5Aget_space(a), H5Sclose);
+        if (space < 0) fail(attr_field(obj, name), "cannot read its shape");
+        const H5S_class_t cls = H5Sget_simple_extent_type(space);
+        const hssize_t npoints = H5Sget_simple_extent_npoints(space);
+        if (cls == H5S_NULL || npoints != 1)
+            fail(attr_field(obj, name), "holds " + std::to_string(npoints < 0 ? 0 : npoints) +
+                                            " values, expected a single value");
+    }
+    /// Integer fields must be stored as integers (a float would be truncated without a word);
+    /// real fields take floats or integers (exact up to 2^53).
+    void check_class(const std::string& field, hid_t ftype, bool integer) const {
+        const H5T_class_t c = H5Tget_class(ftype);
+        if (integer && c != H5T_INTEGER)
+            fail(field, c == H5T_FLOAT ? "is stored as a floating-point number, expected an integer"
+                                       : "is not an integer");
+        if (!integer && c != H5T_FLOAT && c != H5T_INTEGER) fail(field, "is not a number");
     }
     void attr_raw(const char* obj, const char* name, hid_t type, void* x) const {
         Handle a(open_attr(obj, name), H5Aclose);
-        if (H5Aread(a, type, x) < 0) fail(name, "cannot read");
+        {
+            Handle ftype(H5Aget_type(a), H5Tclose);
+            check_class(attr_field(obj, name), ftype, H5Tget_class(type) == H5T_INTEGER);
+        }
+        check_one(a, obj, name);
+        if (H5Aread(a, type, x) < 0) fail(attr_field(obj, name), "cannot read");
     }
     std::string path_;
     hid_t file_ = -1;
@@ -341,9 +394,14 @@ Packing read_packing(const std::string& path) {
     p.pressure_kPa = rd.attr("material", "pressure_kPa");
     if (!(p.material.kappa > 0.0)) rd.fail("material@kappa", "must be positive");
     if (!(p.material.mu >= 0.0)) rd.fail("material@mu", "must be >= 0");
-    p.progress.stage = static_cast<int>(rd.attr_i64("progress", "stage"));
+    const long long stage = rd.attr_i64("progress", "stage");
+    if (stage < 0 || stage > 1000000)
+        rd.fail("progress@stage", "is " + std::to_string(stage) + ", not a stage index");
+    p.progress.stage = static_cast<int>(stage);
     p.progress.stage_steps = rd.attr_u64("progress", "stage_steps");
     p.progress.probe_start = rd.attr_i64("progress", "probe_start");
+    // Positions, radii, cell, material and contacts checked as every reader does.
+    validate_packing(p, path);
     return p;
 }
 

@@ -1,0 +1,123 @@
+// io/ owns files: the HDF5 packing file (docs/FORMAT.md) and the exchange formats of
+// docs/IMPORT_EXPORT.md. It reads and writes Packings and never decides physics.
+#include "io/validate.hpp"
+
+#include "io/packing_file.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace granpack::io {
+
+namespace {
+
+[[noreturn]] void fail(const std::string& path, const std::string& field, const std::string& why) {
+    throw FileError(path + ": field '" + field + "': " + why);
+}
+
+bool finite(const Vec3& x) {
+    return std::isfinite(x[0]) && std::isfinite(x[1]) && std::isfinite(x[2]);
+}
+
+std::string show(const Vec3& x) {
+    return fmt::format("({}, {}, {})", x[0], x[1], x[2]);
+}
+
+/// Every component of a per-sphere vector finite; `name` is the dataset's name.
+void check_finite(const std::vector<Vec3>& v, const std::string& path, const char* name) {
+    for (std::size_t i = 0; i < v.size(); ++i)
+        if (!finite(v[i]))
+            fail(path, name, fmt::format("sphere {} has a non-finite value {}", i, show(v[i])));
+}
+
+} // namespace
+
+void validate_packing(const Packing& p, const std::string& path) {
+    const std::size_t n = p.r.size();
+    if (n == 0) fail(path, "particles/position", "the packing has no spheres (n = 0)");
+    if (p.R.size() != n)
+        fail(path, "particles/radius", fmt::format("{} radii for {} positions", p.R.size(), n));
+    if (p.v.size() != n)
+        fail(path, "particles/velocity",
+             fmt::format("{} velocities for {} positions", p.v.size(), n));
+    if (p.omega.size() != n)
+        fail(path, "particles/angular_velocity",
+             fmt::format("{} angular velocities for {} positions", p.omega.size(), n));
+    double Rmax = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double R = p.R[i];
+        if (!std::isfinite(R))
+            fail(path, "particles/radius", fmt::format("sphere {}: radius {} is not finite", i, R));
+        if (!(R > 0.0))
+            fail(path, "particles/radius",
+                 fmt::format("sphere {}: radius {} is not positive", i, R));
+        Rmax = std::max(Rmax, R);
+    }
+    for (int a = 0; a < 3; ++a) {
+        const double L = p.cell.L[a];
+        const char axis = "xyz"[a];
+        if (!std::isfinite(L))
+            fail(path, "cell/L", fmt::format("L_{} = {} is not finite", axis, L));
+        if (!(L > 0.0)) fail(path, "cell/L", fmt::format("L_{} = {} is not positive", axis, L));
+        if (L < 2.0 * Rmax)
+            fail(path, "cell/L",
+                 fmt::format("L_{} = {} is smaller than the largest diameter {}: a sphere would "
+                             "overlap its own periodic image",
+                             axis, L, 2.0 * Rmax));
+        if (!std::isfinite(p.cell.Ldot[a]))
+            fail(path, "cell/Ldot",
+                 fmt::format("Ldot_{} = {} is not finite", axis, p.cell.Ldot[a]));
+    }
+    // Stored positions are wrapped into [0, L); one cell length of slack either side keeps any
+    // file written between two wraps readable while refusing what no periodic image explains.
+    for (std::size_t i = 0; i < n; ++i) {
+        const Vec3& r = p.r[i];
+        if (!finite(r))
+            fail(path, "particles/position",
+                 fmt::format("sphere {} is at {}: not finite", i, show(r)));
+        for (int a = 0; a < 3; ++a)
+            if (r[a] < -p.cell.L[a] || r[a] > 2.0 * p.cell.L[a])
+                fail(path, "particles/position",
+                     fmt::format("sphere {} is at {}: outside the cell [0, {}) along {}", i,
+                                 show(r), p.cell.L[a], "xyz"[a]));
+    }
+    check_finite(p.v, path, "particles/velocity");
+    check_finite(p.omega, path, "particles/angular_velocity");
+
+    const Material& m = p.material;
+    if (!(std::isfinite(m.kappa) && m.kappa > 0.0))
+        fail(path, "material@kappa", fmt::format("kappa = {} must be finite and > 0", m.kappa));
+    if (!(m.mu >= 0.0))
+        fail(path, "material@mu", fmt::format("mu = {} must be >= 0 (inf: no sliding)", m.mu));
+    if (!(m.nu > -1.0 && m.nu <= 0.5))
+        fail(path, "material@nu", fmt::format("nu = {} must lie in (-1, 0.5]", m.nu));
+    if (!(std::isfinite(m.zeta) && m.zeta >= 0.0))
+        fail(path, "material@zeta", fmt::format("zeta = {} must be finite and >= 0", m.zeta));
+    if (!std::isfinite(p.pressure_kPa))
+        fail(path, "material@pressure_kPa", fmt::format("{} is not finite", p.pressure_kPa));
+    if (!std::isfinite(p.pressure_target))
+        fail(path, "material@pressure_target", fmt::format("{} is not finite", p.pressure_target));
+    if (!std::isfinite(p.time)) fail(path, "@time", fmt::format("{} is not finite", p.time));
+
+    const int ni = static_cast<int>(n);
+    for (std::size_t k = 0; k < p.contacts.size(); ++k) {
+        const ContactState& c = p.contacts[k];
+        if (c.i < 0 || c.j < 0 || c.i >= ni || c.j >= ni || c.i == c.j)
+            fail(path, "contacts/pairs",
+                 fmt::format("row {} ({}, {}) names a sphere out of range 0..{} or a sphere "
+                             "with itself",
+                             k, c.i, c.j, n - 1));
+        if (!std::isfinite(c.N))
+            fail(path, "contacts/normal_force", fmt::format("row {}: {} is not finite", k, c.N));
+        if (!std::isfinite(c.h))
+            fail(path, "contacts/deflection", fmt::format("row {}: {} is not finite", k, c.h));
+        if (!finite(c.T))
+            fail(path, "contacts/tangential_force",
+                 fmt::format("row {}: {} is not finite", k, show(c.T)));
+        if (!finite(c.n))
+            fail(path, "contacts/normal", fmt::format("row {}: {} is not finite", k, show(c.n)));
+    }
+}
+
+} // namespace granpack::io
