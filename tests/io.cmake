@@ -7,3 +7,8 @@ granpack_add_test(test_read_checks ${CMAKE_CURRENT_SOURCE_DIR}/test_read_checks.
                   LIBS granpack_io granpack_geometry)
 target_include_directories(test_read_checks PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(test_read_checks PRIVATE ${HDF5_C_LIBRARIES})
+# Bad-input suite (issue 16): hostile files, recipes and options fed to the granpack binary;
+# each must exit 2 naming file and field, within 30 s, leaving an existing output unchanged.
+add_test(NAME badinput COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/badinput/run.sh
+                               $<TARGET_FILE:granpack>)
+set_tests_properties(badinput PROPERTIES TIMEOUT 900 LABELS badinput)

@@ -45,6 +45,7 @@ void validate_packing(const Packing& p, const std::string& path) {
         fail(path, "particles/angular_velocity",
              fmt::format("{} angular velocities for {} positions", p.omega.size(), n));
     double Rmax = 0.0;
+    std::size_t imax = 0;
     for (std::size_t i = 0; i < n; ++i) {
         const double R = p.R[i];
         if (!std::isfinite(R))
@@ -52,7 +53,10 @@ void validate_packing(const Packing& p, const std::string& path) {
         if (!(R > 0.0))
             fail(path, "particles/radius",
                  fmt::format("sphere {}: radius {} is not positive", i, R));
-        Rmax = std::max(Rmax, R);
+        if (R > Rmax) {
+            Rmax = R;
+            imax = i;
+        }
     }
     for (int a = 0; a < 3; ++a) {
         const double L = p.cell.L[a];
@@ -60,11 +64,13 @@ void validate_packing(const Packing& p, const std::string& path) {
         if (!std::isfinite(L))
             fail(path, "cell/L", fmt::format("L_{} = {} is not finite", axis, L));
         if (!(L > 0.0)) fail(path, "cell/L", fmt::format("L_{} = {} is not positive", axis, L));
+        // Either may be the wrong one (a radius of 1e300, a cell of 1e-300): name both.
         if (L < 2.0 * Rmax)
             fail(path, "cell/L",
-                 fmt::format("L_{} = {} is smaller than the largest diameter {}: a sphere would "
-                             "overlap its own periodic image",
-                             axis, L, 2.0 * Rmax));
+                 fmt::format("L_{} = {} is smaller than the largest diameter {} (field "
+                             "'particles/radius', sphere {}): a sphere would overlap its own "
+                             "periodic image",
+                             axis, L, 2.0 * Rmax, imax));
         if (!std::isfinite(p.cell.Ldot[a]))
             fail(path, "cell/Ldot",
                  fmt::format("Ldot_{} = {} is not finite", axis, p.cell.Ldot[a]));

@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets of fuzz/ (clang, -fsanitize=fuzzer,address,undefined) into
+# ./build-fuzz and runs each for SECONDS (default 60) from its committed seed corpus
+# fuzz/corpus/<target>/ (copied: the committed corpus is never rewritten).
+# Usage: scripts/fuzz.sh [SECONDS] [TARGET...]      (targets: packing_h5 lammps_dump
+# lammps_data xyz recipe). Exit 1 when a target crashed, hung (> 10 s on one input) or ran out
+# of memory; the input is kept in build-fuzz/artifacts/<target>/ and named in the output.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+SECONDS_EACH="${1:-60}"
+shift || true
+TARGETS=("$@")
+((${#TARGETS[@]})) || TARGETS=(packing_h5 lammps_dump lammps_data xyz recipe)
+JOBS="${FUZZ_JOBS:-$(nproc)}"
+launcher=()
+command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=Release -DCMAKE_C_COMPILER=clang \
+      -DCMAKE_CXX_COMPILER=clang++ -DGRANPACK_FUZZ=ON -DGRANPACK_TESTS=OFF -DGRANPACK_BENCH=OFF \
+      -DGRANPACK_PYTHON=OFF "${launcher[@]}" >/dev/null
+cmake --build build-fuzz -j"$JOBS" --target "${TARGETS[@]/#/fuzz_}" >/dev/null
+failed=()
+for t in "${TARGETS[@]}"; do
+  work=build-fuzz/corpus/$t
+  art=build-fuzz/artifacts/$t
+  mkdir -p "$work" "$art"
+  cp -n fuzz/corpus/$t/* "$work"/ 2>/dev/null || true
+  log=build-fuzz/fuzz_$t.log
+  rc=0
+  # -rss_limit_mb: a forged extent that allocates gigabytes is a defect too.
+  ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=0 \
+  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    build-fuzz/fuzz/fuzz_$t "$work" -max_total_time="$SECONDS_EACH" -timeout=10 \
+      -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$art/" >"$log" 2>&1 || rc=$?
+  execs=$(grep -m1 'stat::number_of_executed_units' "$log" | awk '{print $2}')
+  echo "fuzz_$t: ${execs:-?} executions in ${SECONDS_EACH} s, exit $rc (log $log)"
+  if ((rc != 0)); then
+    failed+=("$t")
+    grep -E 'ERROR|SUMMARY|Test unit written|deadly signal|timeout' "$log" | head -8 || true
+  fi
+done
+if ((${#failed[@]})); then
+  echo "fuzz: FAILED: ${failed[*]}"
+  exit 1
+fi
+echo "fuzz: every target ran ${SECONDS_EACH} s without a crash, hang or sanitizer report"
