@@ -292,3 +292,18 @@ TEST(ReadChecks, FarCoordinatesAndEmptyTextFilesAreRefused) {
                "1\nLattice=\"4 0 0 0 4 0 0 0 4\" Properties=pos:R:3:radius:R:1\n13 -7 1 0.5\n");
     EXPECT_EQ(error_of(tmp("unwrapped.xyz")), "");
 }
+
+// Values that would reach undefined behaviour further on: a column count summed into an int,
+// a header count cast from 1e300, a cell so dilute that the neighbour bins overflow.
+TEST(ReadChecks, CountsAndDiluteCellsAreBounded) {
+    write_text(tmp("cols.xyz"), "1\nLattice=\"4 0 0 0 4 0 0 0 4\" "
+                                "Properties=pos:R:3:radius:R:1:junk:R:1099511627776\n1 1 1 0.5\n");
+    expect_error(tmp("cols.xyz"), {"cols.xyz:2", "junk", "too many"});
+    write_text(tmp("steps.data"), "title; granpack: steps=1e300\n\n1 atoms\n1 atom types\n"
+                                  "0 4 xlo xhi\n0 4 ylo yhi\n0 4 zlo zhi\n\nAtoms # sphere\n\n"
+                                  "1 1 1 1.9 1 1 1\n");
+    expect_error(tmp("steps.data"), {"steps.data", "steps", "not a count"});
+    write_text(tmp("dilute.xyz"), "1\nLattice=\"1e5 0 0 0 1e5 0 0 0 1e5\" "
+                                  "Properties=pos:R:3:radius:R:1\n1 1 1 0.5\n");
+    expect_error(tmp("dilute.xyz"), {"cell/L", "too dilute"});
+}

@@ -56,15 +56,18 @@ void apply_material(Packing& p, const std::map<std::string, std::string>& kv,
     get("zeta", p.material.zeta);
     get("pressure_kPa", p.pressure_kPa);
     get("time", p.time);
-    double steps = 0.0, seed = 0.0;
-    if (kv.count("steps")) {
-        get("steps", steps);
-        p.steps = static_cast<std::uint64_t>(std::max(0.0, steps));
-    }
-    if (kv.count("seed")) {
-        get("seed", seed);
-        p.seed = static_cast<std::uint64_t>(std::max(0.0, seed));
-    }
+    // Counts written as numbers: a value outside [0, 2^64) cast to an integer is undefined.
+    auto get_count = [&](const char* key, std::uint64_t& target) {
+        if (!kv.count(key)) return;
+        double x = 0.0;
+        get(key, x);
+        if (!(x >= 0.0 && x < 18446744073709551616.0))
+            rd.fail(std::string("header value ") + key + "='" + kv.at(key) +
+                    "' is not a count in [0, 2^64)");
+        target = static_cast<std::uint64_t>(x);
+    };
+    get_count("steps", p.steps);
+    get_count("seed", p.seed);
     if (opt.kappa) p.material.kappa = *opt.kappa;
     if (opt.mu) p.material.mu = *opt.mu;
     if (opt.nu) p.material.nu = *opt.nu;
@@ -433,6 +436,10 @@ Imported read_xyz(const std::string& path, const ImportOptions& opt) {
             const std::string& name = parts[k];
             const long count = rd.integer(parts[k + 2], "property column count");
             if (count < 1) rd.fail("property '" + name + "' has no columns");
+            // bounded so that the column sum cannot overflow
+            if (count > 1000 || col > 100000)
+                rd.fail("property '" + name + "' has " + std::to_string(count) +
+                        " columns: too many");
             const bool real = parts[k + 1] == "R";
             if (name == "pos" && real && count == 3)
                 c_pos = col;

@@ -6,11 +6,14 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace granpack::io {
 
 namespace {
+
+constexpr double kMaxBins = 1e7;
 
 [[noreturn]] void fail(const std::string& path, const std::string& field, const std::string& why) {
     throw FileError(path + ": field '" + field + "': " + why);
@@ -75,6 +78,16 @@ void validate_packing(const Packing& p, const std::string& path) {
             fail(path, "cell/Ldot",
                  fmt::format("Ldot_{} = {} is not finite", axis, p.cell.Ldot[a]));
     }
+    // The neighbour searches of analysis/ bin the cell in cubes of side >= min(1, 2 R_max)
+    // (the bond cut-offs are ~1 a): a dilute cell of 1e30 such cubes would overflow the bin
+    // count. 1e7 bins is far above any packing (10^6 spheres at Phi = 0.6 need ~1e6).
+    const double bin = std::min(1.0, 2.0 * Rmax);
+    const double bins = (p.cell.L[0] / bin) * (p.cell.L[1] / bin) * (p.cell.L[2] / bin);
+    if (!(bins <= kMaxBins))
+        fail(path, "cell/L",
+             fmt::format("the cell {} x {} x {} holds {:.3g} cubes of side min(1, 2 R_max) = "
+                         "{}, more than {:.0e}: far too dilute for a packing",
+                         p.cell.L[0], p.cell.L[1], p.cell.L[2], bins, bin, kMaxBins));
     // Stored positions are wrapped into [0, L); one cell length of slack either side keeps any
     // file written between two wraps readable while refusing what no periodic image explains.
     for (std::size_t i = 0; i < n; ++i) {
