@@ -12,3 +12,8 @@ target_link_libraries(test_read_checks PRIVATE ${HDF5_C_LIBRARIES})
 add_test(NAME badinput COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/badinput/run.sh
                                $<TARGET_FILE:granpack>)
 set_tests_properties(badinput PROPERTIES TIMEOUT 900 LABELS badinput)
+# GCC's -Wmaybe-uninitialized misfires inside libstdc++'s <regex> under the sanitizers' -O1
+# instrumentation (GRANPACK_SANITIZE): not a defect of ours, but -Werror would stop the build.
+if(GRANPACK_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(test_formats PRIVATE -Wno-maybe-uninitialized)
+endif()

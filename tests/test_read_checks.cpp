@@ -307,3 +307,32 @@ TEST(ReadChecks, CountsAndDiluteCellsAreBounded) {
                                   "Properties=pos:R:3:radius:R:1\n1 1 1 0.5\n");
     expect_error(tmp("dilute.xyz"), {"cell/L", "too dilute"});
 }
+
+// Every input a fuzz target of fuzz/ once crashed on (tests/fuzz_regressions/<target>/) now
+// reads cleanly or fails with a FileError.
+TEST(ReadChecks, FuzzRegressionsGiveCleanErrors) {
+    const fs::path root = fs::path(GRANPACK_SOURCE_DIR) / "tests" / "fuzz_regressions";
+    int seen = 0;
+    for (const auto& dir : fs::directory_iterator(root)) {
+        const std::string target = dir.path().filename().string();
+        for (const auto& f : fs::directory_iterator(dir.path())) {
+            const std::string path = f.path().string();
+            ++seen;
+            try {
+                if (target == "lammps_data")
+                    (void)io::read_lammps_data(path);
+                else if (target == "lammps_dump")
+                    (void)io::read_lammps_dump_snapshot(path, {});
+                else if (target == "xyz")
+                    (void)io::read_xyz(path);
+                else if (target == "packing_h5")
+                    (void)io::read_packing(path);
+                else
+                    ADD_FAILURE() << "unknown fuzz target folder " << target;
+            } catch (const io::FileError& e) {
+                EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+            }
+        }
+    }
+    EXPECT_GT(seen, 0);
+}

@@ -116,7 +116,11 @@ class Reader {
     explicit Reader(const std::string& path) : path_(path) {
         if (!std::filesystem::exists(path)) throw FileError(path + ": no such file");
         if (H5Fis_hdf5(path.c_str()) <= 0) throw FileError(path + ": not an HDF5 file");
-        file_ = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+        // Strong close: every object still open in the file goes with it, so a damaged file
+        // whose error path leaves a handle behind is not kept open (found by fuzzing).
+        Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+        H5Pset_fclose_degree(fapl, H5F_CLOSE_STRONG);
+        file_ = H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl);
         if (file_ < 0) throw FileError(path + ": cannot open");
     }
     ~Reader() {

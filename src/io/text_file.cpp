@@ -58,7 +58,9 @@ std::string strip_comment(const std::string& s) {
 }
 
 bool blank(const std::string& s) {
-    return s.find_first_not_of(" \t") == std::string::npos;
+    // every character split() treats as a separator: a line of a lone '\r' (left by "\r\r\n")
+    // is blank, not a line of no tokens whose first token is read (found by fuzzing)
+    return s.find_first_not_of(" \t\n\v\f\r") == std::string::npos;
 }
 
 std::optional<double> to_double(const std::string& t) {

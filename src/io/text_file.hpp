@@ -43,7 +43,7 @@ class TextReader {
 std::vector<std::string> split(const std::string& s);
 /// `s` up to its first '#'.
 std::string strip_comment(const std::string& s);
-/// Only spaces and tabs (or nothing).
+/// Only whitespace (space, tab, \r, \n, \v, \f) or nothing: exactly the lines split() makes empty.
 bool blank(const std::string& s);
 /// The whole token as a double (a leading '+', inf and nan accepted); nullopt otherwise.
 std::optional<double> to_double(const std::string& token);
