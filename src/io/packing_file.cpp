@@ -116,6 +116,9 @@ class Reader {
     explicit Reader(const std::string& path) : path_(path) {
         if (!std::filesystem::exists(path)) throw FileError(path + ": no such file");
         if (H5Fis_hdf5(path.c_str()) <= 0) throw FileError(path + ": not an HDF5 file");
+        std::error_code ec;
+        file_bytes_ = std::filesystem::file_size(path, ec);
+        if (ec) throw FileError(path + ": cannot read its size: " + ec.message());
         // Strong close: every object still open in the file goes with it, so a damaged file
         // whose error path leaves a handle behind is not kept open (found by fuzzing).
         Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
@@ -160,6 +163,14 @@ class Reader {
         if (rows > kMaxRows)
             fail(name, "has " + std::to_string(rows) + " rows, more than the " +
                            std::to_string(kMaxRows) + " this reader accepts");
+        // A forged extent in a small file must not allocate and fill gigabytes (fuzzing found
+        // 10 s spent on one 21 kB file): the values must fit in the file, allowing for
+        // compression of up to 64:1.
+        const double need = static_cast<double>(rows) * static_cast<double>(cols ? cols : 1) *
+                            static_cast<double>(sizeof(T));
+        if (need > 64.0 * static_cast<double>(file_bytes_) + 1048576.0)
+            fail(name, "declares " + std::to_string(rows) + " rows, more than a file of " +
+                           std::to_string(file_bytes_) + " bytes can hold");
         std::vector<T> out(rows * (cols ? cols : 1));
         if (!out.empty() && H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
             fail(name, "cannot read");
@@ -262,6 +273,7 @@ class Reader {
     }
     std::string path_;
     hid_t file_ = -1;
+    std::uintmax_t file_bytes_ = 0;
 };
 
 } // namespace
