@@ -9,6 +9,7 @@
 #include "contact/overlaps.hpp"
 #include "granpack/version.hpp"
 #include "io/text_file.hpp"
+#include "io/validate.hpp"
 
 #include <fmt/format.h>
 
@@ -56,15 +57,18 @@ void apply_material(Packing& p, const std::map<std::string, std::string>& kv,
     get("zeta", p.material.zeta);
     get("pressure_kPa", p.pressure_kPa);
     get("time", p.time);
-    double steps = 0.0, seed = 0.0;
-    if (kv.count("steps")) {
-        get("steps", steps);
-        p.steps = static_cast<std::uint64_t>(std::max(0.0, steps));
-    }
-    if (kv.count("seed")) {
-        get("seed", seed);
-        p.seed = static_cast<std::uint64_t>(std::max(0.0, seed));
-    }
+    // Counts written as numbers: a value outside [0, 2^64) cast to an integer is undefined.
+    auto get_count = [&](const char* key, std::uint64_t& target) {
+        if (!kv.count(key)) return;
+        double x = 0.0;
+        get(key, x);
+        if (!(x >= 0.0 && x < 18446744073709551616.0))
+            rd.fail(std::string("header value ") + key + "='" + kv.at(key) +
+                    "' is not a count in [0, 2^64)");
+        target = static_cast<std::uint64_t>(x);
+    };
+    get_count("steps", p.steps);
+    get_count("seed", p.seed);
     if (opt.kappa) p.material.kappa = *opt.kappa;
     if (opt.mu) p.material.mu = *opt.mu;
     if (opt.nu) p.material.nu = *opt.nu;
@@ -115,6 +119,9 @@ void finish_import(Packing& p, const std::string& path, const std::string& what)
     if (p.v.size() != n) p.v.assign(n, Vec3::Zero());
     if (p.omega.size() != n) p.omega.assign(n, Vec3::Zero());
     p.recipe = "imported from " + what + " " + path;
+    // Checked before the overlap search: a NaN or a 1e300 reaching the cell binning of
+    // analysis/ is an out-of-bounds access, not an error message.
+    validate_packing(p, path);
     rebuild_contacts(p, path);
 }
 
@@ -302,6 +309,12 @@ Imported read_lammps_data(const std::string& path, const ImportOptions& opt) {
                     rd.fail("diameter must be positive (point particles are not spheres)");
                 R.push_back(0.5 * d);
                 x.emplace_back(rd.number(t[4], "x"), rd.number(t[5], "y"), rd.number(t[6], "z"));
+                for (int a = 0; a < 3; ++a)
+                    if (far_outside(x.back()[a], lo[a], p.cell.L[a]))
+                        rd.fail(fmt::format("{} = {} lies more than {} cell lengths outside the "
+                                            "box [{}, {}]",
+                                            "xyz"[a], x.back()[a], kMaxImagesOutside, lo[a],
+                                            hi[a]));
             });
         } else if (section == "Velocities") {
             read_entries(natoms, [&](const std::vector<std::string>& t) {
@@ -424,6 +437,10 @@ Imported read_xyz(const std::string& path, const ImportOptions& opt) {
             const std::string& name = parts[k];
             const long count = rd.integer(parts[k + 2], "property column count");
             if (count < 1) rd.fail("property '" + name + "' has no columns");
+            // bounded so that the column sum cannot overflow
+            if (count > 1000 || col > 100000)
+                rd.fail("property '" + name + "' has " + std::to_string(count) +
+                        " columns: too many");
             const bool real = parts[k + 1] == "R";
             if (name == "pos" && real && count == 3)
                 c_pos = col;
@@ -447,8 +464,14 @@ Imported read_xyz(const std::string& path, const ImportOptions& opt) {
                 rd.fail("atom line has " + std::to_string(t.size()) + " columns, Properties give " +
                         std::to_string(col));
             Vec3 r;
-            for (int a = 0; a < 3; ++a)
-                r[a] = wrap_coordinate(rd.number(t[c_pos + a], "position"), 0.0, p.cell.L[a]);
+            for (int a = 0; a < 3; ++a) {
+                const double xa = rd.number(t[c_pos + a], "position");
+                if (far_outside(xa, 0.0, p.cell.L[a]))
+                    rd.fail(fmt::format("position {} = {} lies more than {} cell lengths outside "
+                                        "the Lattice [0, {}]",
+                                        "xyz"[a], xa, kMaxImagesOutside, p.cell.L[a]));
+                r[a] = wrap_coordinate(xa, 0.0, p.cell.L[a]);
+            }
             p.r.push_back(r);
             const double R = rd.number(t[c_rad], "radius");
             if (!(R > 0.0)) rd.fail("radius must be positive");
