@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <limits>
 #include <map>
@@ -67,6 +68,28 @@ struct BenchArgs {
     long collisions = 2000000;
     std::uint64_t seed = 1;
 } bench_args;
+
+/// Range checks for numeric options whose message says plainly what is wanted (CLI11's own
+/// print the whole double range).
+CLI::Validator number_range(double lo, bool open, const std::string& wanted) {
+    return CLI::Validator(
+        [lo, open, wanted](std::string& s) -> std::string {
+            try {
+                std::size_t used = 0;
+                const double x = std::stod(s, &used);
+                if (used == s.size() && std::isfinite(x) && (open ? x > lo : x >= lo)) return "";
+            } catch (const std::exception&) {
+            }
+            return "'" + s + "' is not " + wanted;
+        },
+        "");
+}
+CLI::Validator number_above(double lo, const std::string& wanted) {
+    return number_range(lo, true, wanted);
+}
+CLI::Validator number_at_least(double lo, const std::string& wanted) {
+    return number_range(lo, false, wanted);
+}
 
 CLI::App* prepare_cmd = nullptr;
 CLI::App* analyze_cmd = nullptr;
@@ -143,6 +166,15 @@ int run_prepare() {
     const std::filesystem::path out(a.out);
     if (!out.parent_path().empty() && !std::filesystem::exists(out.parent_path()))
         throw UsageError("--out: directory '" + out.parent_path().string() + "' does not exist");
+    // Checked before any work: a preparation must never end by failing to write, nor replace
+    // its own input.
+    if (std::filesystem::is_directory(out))
+        throw UsageError("--out: '" + a.out + "' is a directory; give a file name");
+    std::error_code ec;
+    if (!a.from.empty() && std::filesystem::equivalent(a.from, out, ec))
+        throw UsageError("--out: '" + a.out +
+                         "' is the input given by --from; refusing to "
+                         "overwrite it");
     PrepareOptions po;
     po.from = a.from;
     po.checkpoint_s = a.checkpoint_s;
@@ -382,6 +414,7 @@ void add_prepare(CLI::App& app) {
         prepare_cmd->add_option(d.flag, a.parameters[d.name], help)->type_name(type);
     }
     prepare_cmd->add_option("--checkpoint-every", a.checkpoint_s, "seconds between checkpoints")
+        ->check(number_above(0.0, "a positive number of seconds"))
         ->capture_default_str();
     prepare_cmd->add_flag("--fresh", a.fresh, "ignore an existing checkpoint");
     prepare_cmd->add_flag("--quiet,-q", a.quiet, "no progress line");
@@ -396,11 +429,13 @@ void add_analyze(CLI::App& app) {
                           "print JSON (docs/ANALYSIS.md); several files: "
                           "mean, std and every sample");
     analyze_cmd->add_option("--tolerance", a.tolerance, "rattler force tolerance, relative to <N>")
+        ->check(number_at_least(0.0, "a fraction >= 0"))
         ->capture_default_str();
     analyze_cmd->add_option("--treatment", a.treatments, "rattler treatments: I, II, III")
         ->delimiter(',')
         ->capture_default_str();
     analyze_cmd->add_option("--dc", a.dc, "bond cut-offs for bond order, in a")
+        ->check(number_above(0.0, "a positive cut-off in a"))
         ->delimiter(',')
         ->capture_default_str();
     analyze_cmd
@@ -435,27 +470,27 @@ void add_divalent_test(CLI::App& app) {
     divalent_cmd
         ->add_option("--centrifugal", a.opt.centrifugal,
                      "sets w0: centrifugal force of the rolling / contact force")
-        ->check(CLI::PositiveNumber)
+        ->check(number_above(0.0, "a positive number of seconds"))
         ->capture_default_str();
     divalent_cmd->add_option("--time", a.opt.time, "MD time of each run, tau")
-        ->check(CLI::PositiveNumber)
+        ->check(number_above(0.0, "a positive number of seconds"))
         ->capture_default_str();
     divalent_cmd
         ->add_option("--max-displacement", a.opt.max_displacement,
                      "rolled away beyond this (a): the run stops, not held")
-        ->check(CLI::PositiveNumber)
+        ->check(number_above(0.0, "a positive number of seconds"))
         ->capture_default_str();
     divalent_cmd->add_option("--phi-tolerance", a.opt.phi_tolerance, "held: |dPhi| at most this")
-        ->check(CLI::PositiveNumber)
+        ->check(number_above(0.0, "a positive number of seconds"))
         ->capture_default_str();
     divalent_cmd
         ->add_option("--lost-fraction", a.opt.lost_fraction,
                      "held: at most this fraction of backbone contacts opened")
-        ->check(CLI::PositiveNumber)
+        ->check(number_above(0.0, "a positive number of seconds"))
         ->capture_default_str();
     divalent_cmd
         ->add_option("--rest", a.opt.rest_fraction, "held: final speed below this x initial")
-        ->check(CLI::PositiveNumber)
+        ->check(number_above(0.0, "a positive number of seconds"))
         ->capture_default_str();
     divalent_cmd->add_option("--threads", a.opt.threads, "OpenMP threads")
         ->check(CLI::Range(1, 256))

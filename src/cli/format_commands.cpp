@@ -107,6 +107,10 @@ CLI::App *convert_cmd = nullptr, *plot_cmd = nullptr, *render_cmd = nullptr;
 
 int run_convert() {
     const auto& a = convert_args;
+    std::error_code ec;
+    if (fs::equivalent(a.in, a.out, ec))
+        throw UsageError("convert: output '" + a.out + "' is the input; refusing to overwrite it");
+    if (fs::is_directory(a.out)) throw UsageError("convert: output '" + a.out + "' is a directory");
     const io::Format to = choose_format(a.out, a.to, "--to");
     const io::Imported im = load(a.in, a.from, a.material);
     io::write_any(a.out, im.packing, to);

@@ -173,8 +173,8 @@ case_ recipe_syntax recipe_syntax.toml "recipe_syntax.toml:1" -- prepare recipe_
 printf 'name = "bad"\n[[stage]]\nkind = "teleport"\n' >recipe_unknown_stage.toml
 case_ recipe_unknown_stage recipe_unknown_stage.toml teleport -- prepare recipe_unknown_stage.toml --n 108 --out out.h5 -q
 case_ opt_n_4 "--n" "--n" -- prepare A --n 4 --out out.h5 -q
-case_ opt_dc_0 base.h5 "--dc" -- analyze base.h5 --dc 0
-case_ opt_tolerance_negative base.h5 "--tolerance" -- analyze base.h5 --tolerance -1
+case_ opt_dc_0 "--dc" "positive" -- analyze base.h5 --dc 0
+case_ opt_tolerance_negative "--tolerance" ">= 0" -- analyze base.h5 --tolerance -1
 case_ opt_checkpoint_negative "--checkpoint-every" "--checkpoint-every" -- prepare A --n 108 --checkpoint-every -1 --out out.h5 -q
 case_ opt_seed_negative "--seed" "--seed" -- prepare A --n 108 --seed -1 --out out.h5 -q
 case_ opt_mu_word "--mu" "--mu" -- prepare A --n 108 --mu lots --out out.h5 -q
