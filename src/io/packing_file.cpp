@@ -456,20 +456,29 @@ void read_provenance_v1(const Reader& rd, const std::string& path, Packing& p) {
     } catch (const nlohmann::json::parse_error& e) {
         throw FileError(path + ": field '@parameters' or '@stage_log': not JSON: " + e.what());
     }
-    if (params.is_object())
-        for (const auto& [k, v] : params.items())
-            flatten(k, v, p.provenance.parameters);
-    if (log.is_array())
-        for (const auto& e : log) {
-            StageRecord r;
-            r.index = e.value("stage", 0);
-            r.kind = e.value("kind", std::string());
-            nlohmann::json rest = e;
-            rest.erase("stage");
-            rest.erase("kind");
-            flatten("", rest, r.values);
-            p.provenance.stages.push_back(std::move(r));
-        }
+    // A damaged file may hold any JSON here (the fuzzer found a stage whose "kind" was a
+    // number): every entry must be an object of the expected types, or the file is refused.
+    try {
+        if (params.is_object())
+            for (const auto& [k, v] : params.items())
+                flatten(k, v, p.provenance.parameters);
+        if (log.is_array())
+            for (const auto& e : log) {
+                if (!e.is_object())
+                    throw FileError(path + ": field '@stage_log': an entry is not an object");
+                StageRecord r;
+                r.index = e.value("stage", 0);
+                r.kind = e.value("kind", std::string());
+                nlohmann::json rest = e;
+                rest.erase("stage");
+                rest.erase("kind");
+                flatten("", rest, r.values);
+                p.provenance.stages.push_back(std::move(r));
+            }
+    } catch (const nlohmann::json::exception& e) {
+        throw FileError(path +
+                        ": field '@parameters' or '@stage_log': unexpected content: " + e.what());
+    }
 }
 
 } // namespace
