@@ -173,15 +173,19 @@ Recipe load_recipe(const std::string& name_or_path) {
     return parse_recipe(ss.str(), name_or_path);
 }
 
-RecipeResult equilibrate(const RecipeParams& params, Packing& p, const Hooks& hooks) {
+md::Options md_options(const RecipeParams& params, bool stress_control) {
     md::Options mo;
     mo.dt_factor = params.dt_factor;
-    mo.stress_control = true;
+    mo.stress_control = stress_control;
     mo.cell_mass = params.cell_mass;
     mo.I_max = params.I_max < 0.0 ? std::numeric_limits<double>::infinity() : params.I_max;
     mo.skin = params.skin;
     mo.threads = params.threads;
-    md::Engine engine(p, mo);
+    return mo;
+}
+
+RecipeResult equilibrate(const RecipeParams& params, Packing& p, const Hooks& hooks) {
+    md::Engine engine(p, md_options(params, true));
     const double dt = engine.dt();
     const auto t0 = Clock::now();
     auto last_checkpoint = t0;

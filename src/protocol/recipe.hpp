@@ -3,6 +3,7 @@
 // transform a Packing. It may call geometry/, md/, edmd/ and analysis/, never io/ (files are
 // written by the caller through the checkpoint hook).
 #include "geometry/packing.hpp"
+#include "md/engine.hpp"
 #include "md/equilibrium.hpp"
 #include "protocol/parameters.hpp"
 
@@ -78,6 +79,10 @@ RecipeResult run_recipe(const Recipe& recipe, const RecipeParams& params, Packin
 
 /// The equilibrate stage alone: stress-controlled MD until every MODEL.md section 4 criterion
 /// holds and still holds `probe_time` after the velocities were set to zero.
+/// The MD engine's options for a run with these parameters (time step, cell mass, strain-rate
+/// cap, skin, threads): the one translation, used by equilibrate and the hold stage.
+md::Options md_options(const RecipeParams& params, bool stress_control);
+
 RecipeResult equilibrate(const RecipeParams& params, Packing& p, const Hooks& hooks);
 
 } // namespace granpack::protocol

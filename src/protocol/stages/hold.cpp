@@ -1,5 +1,6 @@
 // Stage `hold`: MD at a fixed cell for a given time, recording the mean pressure.
 #include "md/engine.hpp"
+#include "protocol/recipe.hpp"
 #include "protocol/stage.hpp"
 
 #include <cmath>
@@ -10,12 +11,7 @@ namespace granpack::protocol {
 namespace {
 
 std::vector<NamedValue> apply(const StageContext& c, Packing& p) {
-    md::Options mo;
-    mo.dt_factor = c.run.dt_factor;
-    mo.stress_control = false;
-    mo.skin = c.run.skin;
-    mo.threads = c.run.threads;
-    md::Engine engine(p, mo);
+    md::Engine engine(p, md_options(c.run, false));
     const auto steps = static_cast<std::uint64_t>(std::ceil(c.field("time") / engine.dt()));
     double sum = 0.0;
     for (std::uint64_t s = 0; s < steps; ++s) {
