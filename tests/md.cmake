@@ -1,2 +1,5 @@
 granpack_add_test(test_md ${CMAKE_CURRENT_SOURCE_DIR}/test_md.cpp
                   LIBS granpack_protocol granpack_io granpack_analysis)
+# Run-health checks: blow-ups stopped with a message (md/health, geometry/state_check).
+granpack_add_test(test_health ${CMAKE_CURRENT_SOURCE_DIR}/test_health.cpp
+                  LIBS granpack_protocol granpack_md granpack_geometry)

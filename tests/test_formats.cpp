@@ -61,9 +61,21 @@ Packing polydisperse(int n) {
     p.cell.L = Vec3(7.25, 6.5, 8.125);
     std::mt19937_64 rng(11);
     std::uniform_real_distribution<double> u(0.0, 1.0);
+    // Random placement, but no pair may interpenetrate by more than 0.4 of the smaller
+    // radius: the readers refuse beyond half of it (io::check_geometry_on_entry), and the
+    // overlaps left are the contacts the text readers rebuild.
     for (int i = 0; i < n; ++i) {
-        p.r.emplace_back(u(rng) * p.cell.L.x(), u(rng) * p.cell.L.y(), u(rng) * p.cell.L.z());
-        p.R.push_back(0.3 + 0.4 * u(rng));
+        Vec3 r;
+        double R = 0.0;
+        for (bool ok = false; !ok;) {
+            r = Vec3(u(rng) * p.cell.L.x(), u(rng) * p.cell.L.y(), u(rng) * p.cell.L.z());
+            R = 0.2 + 0.25 * u(rng);
+            ok = true;
+            for (int j = 0; j < i && ok; ++j)
+                ok = p.R[j] + R - p.cell.branch(p.r[j], r).norm() < 0.4 * std::min(R, p.R[j]);
+        }
+        p.r.push_back(r);
+        p.R.push_back(R);
         p.v.emplace_back(u(rng) - 0.5, u(rng) - 0.5, 1e-7 * (u(rng) - 0.5));
         p.omega.emplace_back(u(rng), -u(rng), 1e-12 * u(rng));
     }

@@ -21,6 +21,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <map>
 #include <optional>
@@ -162,6 +163,30 @@ int run_prepare() {
         throw UsageError("--from: recipe " + recipe.name + " starts from a lattice, not a file");
     if (!a.from.empty() && !std::filesystem::exists(a.from))
         throw UsageError("--from: " + a.from + ": no such file");
+    if (!a.from.empty()) {
+        // A state made from a packing keeps its spheres: the run's n is the file's, and a
+        // different --n is a mistake to name, not to ignore.
+        std::size_t n_from = 0;
+        try {
+            n_from = io::read_packing(a.from).size();
+        } catch (const io::FileError& e) {
+            throw UsageError(std::string("--from: ") + e.what());
+        }
+        if (prepare_cmd->count("--n") && static_cast<std::size_t>(params.n) != n_from)
+            throw UsageError(fmt::format("--n {}: the packing given by --from ({}) has {} spheres, "
+                                         "and a state made from a packing keeps them; leave --n "
+                                         "out or give --n {}",
+                                         params.n, a.from, n_from, n_from));
+        params.n = static_cast<int>(n_from);
+    }
+    // At kappa below ~80 (above ~100 MPa for glass) the deflections are no longer small
+    // against the radius: allowed (the run stops if spheres interpenetrate), but said.
+    if (params.kappa_value() < 50.0)
+        fmt::print(stderr,
+                   "granpack: warning: kappa = {:.3g}: typical contact deflections are "
+                   "~1/kappa = {:.1f} % of the diameter, outside the small-deflection range of "
+                   "the Hertz law (kappa >= ~80, P <= ~100 MPa for glass)\n",
+                   params.kappa_value(), 100.0 / params.kappa_value());
 
     const std::filesystem::path out(a.out);
     if (!out.parent_path().empty() && !std::filesystem::exists(out.parent_path()))
@@ -170,6 +195,19 @@ int run_prepare() {
     // its own input.
     if (std::filesystem::is_directory(out))
         throw UsageError("--out: '" + a.out + "' is a directory; give a file name");
+    {
+        // Writable? Learnt now, not after an hour of dynamics (the file itself is written to
+        // a temporary name and renamed at the end).
+        const std::filesystem::path dir = out.parent_path().empty() ? "." : out.parent_path();
+        const std::filesystem::path probe =
+            dir / (".granpack-write-probe-" + out.filename().string());
+        std::ofstream f(probe);
+        const bool ok = static_cast<bool>(f);
+        f.close();
+        std::error_code ignore;
+        std::filesystem::remove(probe, ignore);
+        if (!ok) throw UsageError("--out: cannot write in directory '" + dir.string() + "'");
+    }
     std::error_code ec;
     if (!a.from.empty() && std::filesystem::equivalent(a.from, out, ec))
         throw UsageError("--out: '" + a.out +

@@ -3,6 +3,8 @@
 #include "cli/commands.hpp"
 #include "cli/format_commands.hpp"
 #include "cli/paper.hpp"
+#include "geometry/state_check.hpp"
+#include "protocol/recipe.hpp"
 
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
@@ -36,6 +38,13 @@ int main(int argc, char** argv) {
         if (const auto rc = granpack::cli::run_paper()) return *rc;
         return granpack::cli::run_selected(app);
     } catch (const granpack::cli::UsageError& e) {
+        fmt::print(stderr, "granpack: {}\n", e.what());
+        return 2;
+    } catch (const granpack::BlowUp& e) {
+        // A diverging run is a bad choice of parameters, as far as the user can tell.
+        fmt::print(stderr, "granpack: stopped: {}\n", e.what());
+        return 2;
+    } catch (const granpack::protocol::RecipeError& e) {
         fmt::print(stderr, "granpack: {}\n", e.what());
         return 2;
     } catch (const std::exception& e) {

@@ -1,5 +1,7 @@
 #include "cli/prepare.hpp"
 
+#include "geometry/state_check.hpp"
+
 #include "cli/commands.hpp"
 #include "cli/progress.hpp"
 #include "io/packing_file.hpp"
@@ -98,7 +100,17 @@ Packing prepare_to_file(const protocol::Recipe& recipe, const protocol::RecipePa
     };
     hooks.checkpoint = [&](const Packing& q) { io::write_packing(ckpt, q); };
     hooks.checkpoint_interval_s = options.checkpoint_s;
-    protocol::run_recipe(recipe, params, p, hooks);
+    try {
+        protocol::run_recipe(recipe, params, p, hooks);
+    } catch (const BlowUp& e) {
+        bar.finish();
+        // The checkpoint holds the last state that passed the health checks: kept.
+        throw BlowUp(std::string(e.what()) +
+                     (std::filesystem::exists(ckpt)
+                          ? "; the last checkpoint before it is kept in " + ckpt
+                          : std::string("; no checkpoint had been written yet")) +
+                     "; " + out + " was not written");
+    }
     bar.finish();
     io::write_packing(out, p);
     std::filesystem::remove(ckpt);

@@ -4,6 +4,7 @@
 
 #include "edmd/event_driven.hpp"
 #include "geometry/lattice.hpp"
+#include "geometry/state_check.hpp"
 #include "geometry/steinhardt.hpp"
 
 #include <algorithm>
@@ -18,6 +19,25 @@ namespace granpack::edmd {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// The event-driven run is exact, so a non-finite number or an overlap means a round-off
+/// failure (typically collisions piling up in a jammed growth) or a corrupt input: stop with
+/// what happened and what to change rather than hand a broken state to the next stage.
+void check_state(const Packing& p, const char* stage, std::uint64_t collisions, bool overlaps) {
+    const std::string bad = first_non_finite(p);
+    std::string what;
+    if (!bad.empty()) {
+        what = "the " + bad + " is not finite";
+    } else if (overlaps) {
+        const double o = max_relative_overlap(p);
+        if (o > 1e-6) what = "spheres overlap by " + std::to_string(o) + " of the contact distance";
+    }
+    if (what.empty()) return;
+    throw BlowUp(std::string(stage) + ": the event-driven run failed after " +
+                 std::to_string(collisions) + " collisions: " + what +
+                 ". Collisions pile up near jamming and round-off accumulates there: lower the "
+                 "growth rate (gamma) or the target phi, or stop earlier (max_reduced_pressure)");
+}
 
 Window window(const EventStats& a, const EventStats& b, std::size_t n) {
     Window w;
@@ -67,6 +87,7 @@ MeltResult melt(Packing& p, const MeltOptions& o) {
         sim.advance(kInf, chunk);
         res.last = window(before, sim.stats(), n);
         sim.write_to(p);
+        check_state(p, "melt", sim.stats().collisions, false);
         res.q6 = global_bond_order(p, 6, o.bond_cutoff);
         res.collisions_per_sphere =
             static_cast<double>(sim.stats().collisions) / static_cast<double>(n);
@@ -78,6 +99,7 @@ MeltResult melt(Packing& p, const MeltOptions& o) {
             break;
     }
     res.time = sim.time();
+    check_state(p, "melt", sim.stats().collisions, true);
     return res;
 }
 
@@ -92,6 +114,7 @@ MixResult mix(Packing& p, double collisions_per_sphere, std::uint64_t seed) {
     sim.advance(kInf, collisions_for(collisions_per_sphere, p.size()));
     res.run = window(before, sim.stats(), p.size());
     sim.write_to(p);
+    check_state(p, "mix", sim.stats().collisions, true);
     return res;
 }
 
@@ -173,6 +196,7 @@ GrowResult grow(Packing& p, const GrowOptions& o) {
         res.intervals.push_back(iv);
     }
     sim.write_to(p);
+    check_state(p, "grow", st.collisions, true);
     res.phi = p.phi();
     if (o.restore_initial_radii) {
         // Radii grew in proportion, so one factor brings all of them back.

@@ -2,10 +2,12 @@
 // geometry/ owns the periodic cell, the packing state record, lattices and the geometric
 // kernels on them (periodic pair search, bond orientation). It may call nothing else.
 #include "geometry/packing.hpp"
+#include "geometry/state_check.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <string>
 #include <vector>
 
 namespace granpack {
@@ -44,9 +46,25 @@ void for_each_pair_within(const Cell& cell, const std::vector<Vec3>& r, double r
                 f(j, i, Vec3(-d));
         }
     };
+    // A cell that a diverging run blew up (or a NaN) must not overflow the bin count: beyond
+    // max(1e7, 8 n) bins (no packing comes near: 10^6 spheres at Phi = 0.6 need ~1e6), the
+    // bins are widened in proportion, which only changes the order of the calls.
+    std::array<double, 3> bins;
+    for (int a = 0; a < 3; ++a) {
+        bins[a] = std::max(1.0, std::floor(cell.L[a] / rc));
+        if (!(bins[a] < 1e300))
+            throw BlowUp("pair search: cell length " + std::to_string(cell.L[a]) + " and cut-off " +
+                         std::to_string(rc) + " give no finite bin count");
+    }
+    const double limit = std::max(1e7, 8.0 * static_cast<double>(n));
+    const double total = bins[0] * bins[1] * bins[2];
+    const double shrink = total > limit ? std::cbrt(limit / total) : 1.0;
     std::array<int, 3> m;
     for (int a = 0; a < 3; ++a)
-        m[a] = std::max(1, static_cast<int>(std::floor(cell.L[a] / rc)));
+        m[a] = static_cast<int>(std::max(1.0, std::floor(bins[a] * shrink)));
+    for (int i = 0; i < n; ++i)
+        if (!(s[i][0] >= 0.0 && s[i][1] >= 0.0 && s[i][2] >= 0.0))
+            throw BlowUp("pair search: sphere " + std::to_string(i) + " has a non-finite position");
     if (m[0] < 3 || m[1] < 3 || m[2] < 3) {
         for (int i = 0; i < n; ++i)
             for (int j = i + 1; j < n; ++j)

@@ -122,6 +122,8 @@ void finish_import(Packing& p, const std::string& path, const std::string& what)
     // Checked before the overlap search: a NaN or a 1e300 reaching the cell binning of
     // analysis/ is an out-of-bounds access, not an error message.
     validate_packing(p, path);
+    p.contacts.clear(); // text formats store none: only the overlaps are checked
+    check_geometry_on_entry(p, path);
     rebuild_contacts(p, path);
 }
 

@@ -165,6 +165,8 @@ LammpsDump read_lammps_dump_snapshot(const std::string& path, const ImportOption
         "imported from LAMMPS dump " + path + " (timestep " + std::to_string(chosen.timestep) + ")";
     // Checked before the overlap search (see io/validate.hpp).
     validate_packing(p, path);
+    p.contacts.clear(); // text formats store none: only the overlaps are checked
+    check_geometry_on_entry(p, path);
     rebuild_contacts(p, path);
     out.imported.tangential_forces_known = false;
     out.imported.format = Format::lammps_dump;

@@ -643,6 +643,7 @@ Packing read_packing(const std::string& path) {
     p.progress.probe_start = rd.attr_i64("progress", "probe_start");
     // Positions, radii, cell, material and contacts checked as every reader does.
     validate_packing(p, path);
+    check_geometry_on_entry(p, path);
     return p;
 }
 

@@ -4,6 +4,10 @@
 
 #include "io/packing_file.hpp"
 
+#include "contact/overlaps.hpp"
+#include "geometry/state_check.hpp"
+
+#include <fmt/core.h>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -137,6 +141,40 @@ void validate_packing(const Packing& p, const std::string& path) {
         if (!finite(c.n))
             fail(path, "contacts/normal", fmt::format("row {}: {} is not finite", k, show(c.n)));
     }
+}
+
+void warn(const std::string& path, const std::string& what) {
+    fmt::print(stderr, "granpack: warning: {}: {}\n", path, what);
+}
+
+bool check_geometry_on_entry(Packing& p, const std::string& path) {
+    const GeometryCheck g = check_geometry(p);
+    if (g.gave_up)
+        fail(path, "particles/position",
+             fmt::format("more than 50 overlapping pairs per sphere (n = {}): the spheres are "
+                         "piled onto each other, not packed",
+                         p.size()));
+    if (g.max_overlap > kOverlapRefused)
+        fail(path, "particles/position",
+             fmt::format("spheres {} and {} overlap by {:.3g} of the smaller radius (more than "
+                         "{}): not a packing of elastic spheres (positions or cell scaled "
+                         "wrongly?)",
+                         g.worst_i, g.worst_j, g.max_overlap, kOverlapRefused));
+    if (g.max_overlap > kOverlapFlagged)
+        warn(path, fmt::format("spheres {} and {} overlap by {:.3g} of the smaller radius ({} "
+                               "pairs overlap): far beyond small Hertz deflections (flagged "
+                               "above {}); are the positions or the cell scaled wrongly?",
+                               g.worst_i, g.worst_j, g.max_overlap, g.overlapping_pairs,
+                               kOverlapFlagged));
+    if (p.contacts.empty() || g.contacts_consistent()) return false;
+    warn(path,
+         fmt::format("field 'contacts': {} of the {} stored contacts disagree with the positions "
+                     "and {} touching pairs are not stored (first: {}); the contacts are rebuilt "
+                     "from the overlaps, with Hertz forces and no tangential force",
+                     g.stored_inconsistent, p.contacts.size(), g.touching_not_stored,
+                     g.first_inconsistency));
+    contact::contacts_from_overlaps(p);
+    return true;
 }
 
 } // namespace granpack::io

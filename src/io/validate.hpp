@@ -37,4 +37,16 @@ inline bool far_outside(double x, double lo, double L) {
 /// Only reads: the packing is never modified (bit identity of what passes).
 void validate_packing(const Packing& p, const std::string& path);
 
+/// The geometric entry check of every reader, after validate_packing (geometry's
+/// check_geometry): refuses (FileError naming particles/position) spheres that interpenetrate
+/// by more than kOverlapRefused of the smaller radius, or more than 50 overlapping pairs per
+/// sphere (all spheres at one point); warns on stderr above kOverlapFlagged (positions or cell
+/// scaled wrongly?); and when stored contacts disagree with the positions (deflection, normal,
+/// spheres that do not touch, touching pairs not stored) warns and rebuilds them from the
+/// overlaps with Hertz forces and T = 0. Returns true when it rebuilt the contacts.
+bool check_geometry_on_entry(Packing& p, const std::string& path);
+
+/// "granpack: warning: PATH: what" on standard error.
+void warn(const std::string& path, const std::string& what);
+
 } // namespace granpack::io

@@ -6,6 +6,7 @@
 #include "analysis/forces.hpp"
 #include "md/engine.hpp"
 #include "md/equilibrium.hpp"
+#include "md/health.hpp"
 #include "rigidity/framework.hpp"
 #include "rigidity/mechanisms.hpp"
 
@@ -66,12 +67,14 @@ DivalentRun drive(const Packing& start, const StartContacts& s0,
     md::Modes modes;
     modes.no_new_contacts = !new_contacts;
     md::Engine engine(p, mo, modes);
+    const md::HealthMonitor health(p, "divalent test",
+                                   "dt_factor = " + std::to_string(o.dt_factor));
     const long total = static_cast<long>(std::ceil(o.time / engine.dt()));
     const int every = std::max(1, o.check_every);
     double next_trace = 0.0;
     while (run.steps < total) {
         const long chunk = std::min<long>(every, total - run.steps);
-        engine.run(chunk);
+        health.run(engine, p, chunk);
         run.steps += chunk;
         const double d = p.cell.branch(r0, p.r[i]).norm();
         run.max_displacement = std::max(run.max_displacement, d);

@@ -1,5 +1,7 @@
 #include "protocol/recipe.hpp"
 
+#include "md/health.hpp"
+
 #include "md/engine.hpp"
 #include "protocol/builtin_recipes.hpp"
 #include "protocol/stage.hpp"
@@ -184,7 +186,27 @@ md::Options md_options(const RecipeParams& params, bool stress_control) {
     return mo;
 }
 
+std::string knobs(const RecipeParams& q) {
+    std::ostringstream s;
+    s << "now dt_factor = " << q.dt_factor << ", zeta = " << q.zeta << ", mu = " << q.mu
+      << ", kappa = " << q.kappa_value() << ", P_kPa = " << q.P_kPa
+      << ", I_max = " << (q.I_max < 0.0 ? std::string("none") : std::to_string(q.I_max))
+      << ", cell_mass = " << q.cell_mass;
+    return s.str();
+}
+
+void require_dissipation(const RecipeParams& q, const std::string& stage) {
+    // Without viscous damping, only sliding dissipates: at mu = 0 or mu = inf no contact
+    // slides, energy is conserved and the kinetic criterion can never be met.
+    if (q.zeta == 0.0 && (q.mu == 0.0 || std::isinf(q.mu)))
+        throw RecipeError(stage + ": zeta = 0 with mu = " + (q.mu == 0.0 ? "0" : "inf") +
+                          " leaves the dynamics without any dissipation (no damping, no "
+                          "sliding): the kinetic energy cannot decay and no equilibrium can be "
+                          "reached; give zeta > 0 (the paper's 0.98) or a finite mu > 0");
+}
+
 RecipeResult equilibrate(const RecipeParams& params, Packing& p, const Hooks& hooks) {
+    require_dissipation(params, "equilibrate");
     md::Engine engine(p, md_options(params, true));
     const double dt = engine.dt();
     const auto t0 = Clock::now();
@@ -194,10 +216,10 @@ RecipeResult equilibrate(const RecipeParams& params, Packing& p, const Hooks& ho
     RecipeResult res;
     const auto probe_steps = static_cast<std::int64_t>(std::ceil(params.probe_time / dt));
     const int interval = std::max(1, params.check_interval);
+    const md::HealthMonitor health(p, "equilibrate", knobs(params));
     for (;;) {
-        engine.run(interval);
+        health.run(engine, p, interval);
         p.progress.stage_steps += interval;
-        engine.sync_contacts();
         res.report = md::check_equilibrium(p, params.thresholds());
         const bool met = res.report.all_met();
         // Static criteria: forces, moments, stress. The kinetic one alone can be held up by
@@ -245,6 +267,10 @@ RecipeResult equilibrate(const RecipeParams& params, Packing& p, const Hooks& ho
                 << p.progress.stage_steps << " steps); criteria:";
             for (const auto& c : res.report.criteria)
                 msg << ' ' << c.name << '=' << c.value << " (< " << c.threshold << ')';
+            msg << ". A larger max_time (--max-time) allows more; a kinetic energy that does "
+                   "not decay needs more damping (zeta), a stress that oscillates a finite "
+                   "I_max or a larger cell_mass ("
+                << knobs(params) << ")";
             throw std::runtime_error(msg.str());
         }
         if (hooks.checkpoint &&

@@ -82,6 +82,12 @@ RecipeResult run_recipe(const Recipe& recipe, const RecipeParams& params, Packin
 /// The MD engine's options for a run with these parameters (time step, cell mass, strain-rate
 /// cap, skin, threads): the one translation, used by equilibrate and the hold stage.
 md::Options md_options(const RecipeParams& params, bool stress_control);
+/// The run's knobs of the dynamics, for the messages of a failed run ("now dt_factor = 0.1,
+/// zeta = 0.98, ...").
+std::string knobs(const RecipeParams& params);
+/// Throws RecipeError naming `stage` when zeta = 0 and mu is 0 or inf: no contact dissipates,
+/// so an equilibrium can never be reached (the run would only stop at max_time).
+void require_dissipation(const RecipeParams& params, const std::string& stage);
 
 RecipeResult equilibrate(const RecipeParams& params, Packing& p, const Hooks& hooks);
 

@@ -1,6 +1,7 @@
 #include "protocol/treatment2.hpp"
 
 #include "md/engine.hpp"
+#include "md/health.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -52,11 +53,13 @@ TreatmentII treatment_II(const Packing& p, const Backbone& b, const TreatmentIIO
             modes.external_force[i] = t.push * u.normalized();
         }
         md::Engine eng(q, mo, std::move(modes));
+        const md::HealthMonitor health(q, "treatment II",
+                                       "frictionless, fixed cell, zeta = " +
+                                           std::to_string(q.material.zeta));
         std::vector<int> count(q.size());
         while (!moving.empty() && t.steps < opt.max_steps) {
-            eng.run(opt.check_every);
+            health.run(eng, q, opt.check_every);
             t.steps += opt.check_every;
-            eng.sync_contacts();
             std::fill(count.begin(), count.end(), 0);
             for (const auto& c : q.contacts) {
                 ++count[c.i];

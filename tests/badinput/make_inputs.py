@@ -179,6 +179,30 @@ def empty(f):
     f["contacts/pairs"] = np.zeros((0, 2), dtype=np.int32)
 
 
+def scale(c):
+    """Positions and cell times c: the stored contacts no longer match the geometry."""
+    def edit(f):
+        f["particles/position"][...] = f["particles/position"][()] * c
+        f["cell/L"][...] = f["cell/L"][()] * c
+    return edit
+
+
+def one_point(f):
+    """Every sphere at the same point (defect 7: z = 6.04 was reported from stored contacts)."""
+    f["particles/position"][...] = np.ones_like(f["particles/position"][()])
+
+
+def moved(f):
+    """One sphere moved by 0.002 a: its stored contacts disagree with the positions."""
+    r = f["particles/position"][()]
+    r[0, 0] += 0.002
+    f["particles/position"][...] = r
+
+
+forge("squeezed.h5", scale(0.8))
+forge("crushed.h5", scale(0.6))
+forge("one_point.h5", one_point)
+forge("contacts_moved.h5", moved)
 forge("n0.h5", empty)
 forge("no_position.h5", lambda f: f.__delitem__("particles/position"))
 forge("pairs_range.h5", set_value("contacts/pairs", 1, 100000))

@@ -79,6 +79,29 @@ case_() {
   rm -f out.* ./*.checkpoint.h5
 }
 
+# warn_ NAME FILE PHRASE -- ARGS...: an input that is usable but suspicious: exit 0 within 30 s,
+# no sanitizer report, and a "warning" on stderr naming FILE and containing PHRASE.
+warn_() {
+  local name=$1 file=$2 phrase=$3
+  shift 4
+  [[ $name =~ $FILTER ]] || return 0
+  if [[ $file == *.h5 && $have_h5py == 0 && ! -e $file ]]; then
+    skip=$((skip + 1)); skipped+=("$name(no h5py)")
+    return 0
+  fi
+  local rc=0 why=""
+  timeout 30 "$G" "$@" >"$name.stdout" 2>"$name.stderr" || rc=$?
+  if ((rc == 124)); then why="hung (killed after 30 s)"
+  elif ((rc != 0)); then why="exit $rc, expected 0 with a warning"
+  elif grep -qE 'Sanitizer|runtime error:' "$name.stderr"; then why="sanitizer report"
+  elif ! grep -q "warning: .*$file" "$name.stderr"; then why="no warning naming $file"
+  elif ! grep -qF -- "$phrase" "$name.stderr"; then why="the warning does not say '$phrase'"
+  fi
+  if [[ -z $why ]]; then pass=$((pass + 1))
+  else fail=$((fail + 1)); failed+=("$name: $why: $(head -c 300 "$name.stderr" | tr '\n' ' ')"); fi
+  rm -f out.* ./*.checkpoint.h5
+}
+
 # ---- HDF5 packing file (defect 1: shapes and types; defects 2, 7: impossible packings)
 case_ h5_kappa_array kappa_array.h5 material@kappa -- convert kappa_array.h5 out.xyz
 case_ h5_time_array time_array.h5 @time -- convert time_array.h5 out.xyz
@@ -117,6 +140,12 @@ case_ h5_not_hdf5 not_hdf5.h5 "not an HDF5 file" -- convert not_hdf5.h5 out.xyz
 case_ h5_missing missing.h5 "no such file" -- analyze missing.h5
 case_ h5_prepare_from_nan pos_nan.h5 particles/position -- prepare C --from pos_nan.h5 --n 108 --out out.h5 -q
 case_ h5_divalent_L_inf L_inf.h5 cell/L -- divalent-test L_inf.h5
+# defect 7: impossible geometry refused, suspicious geometry flagged, stale contacts rebuilt
+case_ h5_one_point one_point.h5 particles/position -- analyze one_point.h5
+case_ h5_crushed crushed.h5 particles/position -- convert crushed.h5 out.xyz
+warn_ h5_squeezed squeezed.h5 "of the smaller radius" -- analyze squeezed.h5
+warn_ h5_squeezed_contacts squeezed.h5 "rebuilt" -- analyze squeezed.h5
+warn_ h5_contacts_moved contacts_moved.h5 "disagree with the positions" -- analyze contacts_moved.h5
 # ---- LAMMPS dump (defects 2, 7)
 case_ dump_pos_nan pos_nan.dump position -- analyze pos_nan.dump
 case_ dump_pos_inf pos_inf.dump position -- convert pos_inf.dump out.xyz
@@ -164,6 +193,9 @@ for spec in "dt_factor_0:dt_factor:dt_factor = 0.0" "skin_negative:skin:skin = -
   printf 'name = "bad"\n[parameters]\n%s\n[[stage]]\nkind = "lattice"\nphi = 0.45\n[[stage]]\nkind = "melt"\n[[stage]]\nkind = "to_md"\n[[stage]]\nkind = "equilibrate"\n' "$cline" >"recipe_$cname.toml"
   case_ "recipe_$cname" "recipe_$cname.toml" "$cfield" -- prepare "recipe_$cname.toml" --n 108 --max-time 20 --out out.h5 -q
 done
+# defect 5: a stage-level material field out of range (it used to give files analyze refused)
+printf 'name = "bad"\n[[stage]]\nkind = "lattice"\nphi = 0.45\n[[stage]]\nkind = "melt"\n[[stage]]\nkind = "to_md"\n[[stage]]\nkind = "equilibrate"\nmu = -0.3\n' >recipe_stage_mu.toml
+case_ recipe_stage_mu recipe_stage_mu.toml mu -- prepare recipe_stage_mu.toml --n 108 --out out.h5 -q
 printf 'name = "bad"\n[[stage]]\nkind = "lattice"\nphi = 0.9\n' >recipe_phi_range.toml
 case_ recipe_phi_range recipe_phi_range.toml phi -- prepare recipe_phi_range.toml --n 108 --out out.h5 -q
 printf 'name = "bad"\n[[stage]]\nkind = "lattice"\nphi = 0.45\n[[stage]]\nkind = "melt"\n[[stage]]\nkind = "mix"\ncollisions = -1\n' >recipe_mix_negative.toml
@@ -181,6 +213,14 @@ case_ opt_mu_word "--mu" "--mu" -- prepare A --n 108 --mu lots --out out.h5 -q
 case_ opt_zeta_negative "--zeta" "--zeta" -- prepare A --n 108 --zeta -1 --out out.h5 -q
 case_ opt_out_dir "." "--out" -- prepare A --n 108 --out . -q
 case_ opt_from_n_mismatch same.h5 "--n" -- prepare C --from same.h5 --n 500 --out out.h5 -q
+# defects 3, 4: runs that cannot converge or that blow up stop at once, naming the cause
+case_ opt_zeta_0 "zeta = 0" "no equilibrium can be reached" -- prepare A --n 108 --zeta 0 --out out.h5 -q
+case_ opt_mu_inf_zeta_0 "zeta = 0" "mu = inf" -- prepare D --n 108 --mu inf --zeta 0 --out out.h5 -q
+case_ opt_kappa_1 "blew up" "overlap" -- prepare A --n 108 --kappa 1 --out out.h5 -q
+case_ opt_P_huge "blew up" "kappa" -- prepare A --n 108 --P 1e7 --out out.h5 -q
+warn_ opt_P_high "kappa" "small-deflection" -- prepare A --n 108 --P 3e5 --out out.h5 -q
+case_ opt_dt_factor_half "--dt-factor" "(0, 0.3]" -- prepare A --n 108 --dt-factor 0.5 --out out.h5 -q
+case_ opt_out_unwritable "--out" "cannot write" -- prepare A --n 108 --out /proc/granpack_badinput.h5 -q
 case_ opt_unknown_state "nosuchstate" "nosuchstate" -- prepare nosuchstate --out out.h5 -q
 case_ opt_unknown_format "--to" "pdb" -- convert base.h5 out.xyz --to pdb
 
