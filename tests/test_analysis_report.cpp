@@ -94,3 +94,15 @@ TEST(Report, AggregationMeanAndSampleStd) {
     // Arrays of equal length are averaged element by element.
     EXPECT_EQ(all["mean"]["forces"]["P_f"]["P"].size(), 50u);
 }
+
+TEST(Report, SmallestCellIsAnalysedWithTheCutOffsThatFit) {
+    // n = 32 (the smallest `prepare` accepts), neighbours at 0.98 a: L = 2 sqrt(2) 0.98 a, so
+    // only bonds shorter than L / 2 = 1.386 a are meaningful; longer cut-offs are omitted and
+    // said, the rest analysed (the gap curve stops at L / 2 too) instead of failing the report.
+    const Packing p = test::compressed_fcc(2, 0.02);
+    const nlohmann::json r = analysis::analyze(p, analysis::Options{});
+    EXPECT_TRUE(r["order"].contains("1.35"));
+    EXPECT_FALSE(r["order"].contains("1.4"));
+    EXPECT_TRUE(r["order_omitted"].contains("1.4"));
+    EXPECT_NEAR(r["order"]["1.1"]["Z"].get<double>(), 12.0, 1e-12) << "fcc: 12 bonds each";
+}

@@ -142,6 +142,12 @@ json analyze(const Packing& p, const Options& opt, const TreatmentII* t2) {
     }
 
     for (double dc : opt.dc) {
+        // A bond longer than half the cell would meet a sphere's own images: such a cut-off
+        // is left out (and said) in cells only a few diameters wide.
+        if (!(dc < 0.5 * p.cell.L.minCoeff())) {
+            j["order_omitted"][dc_key(dc)] = "the cut-off exceeds half the cell (L_min / 2)";
+            continue;
+        }
         BondOrderOptions bo;
         bo.dc = dc;
         bo.window = opt.order_window;

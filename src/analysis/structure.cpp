@@ -53,6 +53,11 @@ GapCoordination gap_coordination(const Packing& p, double h_min, double h_max,
                                  int points_per_decade, const std::vector<char>& include) {
     GapCoordination zh;
     zh.n = count_selected(p, include);
+    // In a cell only a few diameters wide the nearest image is the only one within
+    // L_min / 2: the curve stops there (as g(r) does), and a cell too small for any gap
+    // gives none.
+    h_max = std::min(h_max, 0.499 * p.cell.L.minCoeff() - 2.0 * p.max_radius());
+    if (!(h_max > h_min)) return zh;
     const int points =
         1 + static_cast<int>(std::lround(points_per_decade * std::log10(h_max / h_min)));
     for (int k = 0; k < points; ++k)

@@ -53,6 +53,9 @@ std::string text_summary(const nlohmann::json& r) {
                                dc, num(o, "Q6_global"), num(o, "Q6_local_mean"),
                                num(o, "Q4_local_mean"), num(o, "x_cr"));
     }
+    if (r.contains("order_omitted"))
+        for (const auto& [dc, why] : r["order_omitted"].items())
+            out += fmt::format("  order d_c = {}: omitted, {}\n", dc, why.get<std::string>());
     if (r.contains("rigidity")) {
         const auto& g = r["rigidity"];
         out += fmt::format("  rigidity (backbone): Nc = {}  Nf = {}  k = {}  h = {}  identity {}  "
