@@ -224,16 +224,19 @@ else:
 
 # Crystalline order: the indicators of the table of the paper, per d_c.
 lines += ["", "## Crystalline-order indicators (treatment I)", "",
-          "Z: bonds (centre distance < d_c) per sphere; Z_cr the same for crystalline spheres "
-          "(≥ 7 crystalline bonds); <Q6 loc>_cr the mean of Q6 loc over crystalline spheres; "
-          "<n_cr> the mass-average size of crystalline clusters (spheres).", "",
-          "| state | d_c | Q6 global | <Q6 loc> | <Q4 loc> | x_cr | Z | Z_cr | <Q6 loc>_cr | <n_cr> |",
-          "|---|---|---|---|---|---|---|---|---|---|"]
+          "Z: bonds (centre distance < d_c) per sphere; Z_cr, as in the paper's table, the "
+          "crystalline bonds per sphere (2 x crystalline bonds / n); Z of cr. the mean number of "
+          "bonds of a crystalline sphere (≥ 7 crystalline bonds); <Q6 loc>_cr the mean of Q6 loc "
+          "over crystalline spheres; <n_cr> the mass-average size of crystalline clusters "
+          "(spheres).", "",
+          "| state | d_c | Q6 global | <Q6 loc> | <Q4 loc> | x_cr | Z | Z_cr | Z of cr. | <Q6 loc>_cr | <n_cr> |",
+          "|---|---|---|---|---|---|---|---|---|---|---|"]
 for s in states:
     for dc in order_keys(s):
         o = results["states"][s]["order"][dc]
         lines.append(f"| {s} | {dc} | {fmt(o.get('Q6_global'))} | {fmt(o.get('Q6_local_mean'))} | "
                      f"{fmt(o.get('Q4_local_mean'))} | {fmt(o.get('x_cr'))} | {fmt(o.get('Z'), 1, 3)} | "
+                     f"{fmt(o.get('crystalline_bonds_per_sphere'), 1, 3)} | "
                      f"{fmt(o.get('Z_cr'), 1, 3)} | {fmt(o.get('Q6_crystalline_mean'))} | "
                      f"{fmt(o.get('cluster_mass_average'), 1, 1)} |")
 

@@ -83,8 +83,9 @@ nlohmann::json state_results(const std::vector<nlohmann::json>& reports,
     }
     if (!reports.empty() && reports[0].contains("order"))
         for (const auto& [dc, _] : reports[0]["order"].items())
-            for (const char* key : {"Q6_global", "Q6_local_mean", "Q4_local_mean", "x_cr", "Z",
-                                    "Z_cr", "Q6_crystalline_mean", "cluster_mass_average"}) {
+            for (const char* key :
+                 {"Q6_global", "Q6_local_mean", "Q4_local_mean", "x_cr", "Z", "Z_cr",
+                  "crystalline_bonds_per_sphere", "Q6_crystalline_mean", "cluster_mass_average"}) {
                 std::vector<double> v;
                 for (const auto& r : reports)
                     if (const auto* x = at_path(r, {"order", dc, key}); x && x->is_number())
