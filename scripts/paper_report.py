@@ -308,22 +308,27 @@ else:
                          f"{fmt(st('M_2'))} | {fmt(st('sliding_fraction'), 100, 2)} |")
 
 # D-like variants of MODEL.md §6, beside the paper's D.
-VARIANTS = ["QS10", "QS100", "gas10", "gas100", "gas10-lowdamp"]
+# gas10-lowdamp: zeta = 0.098 and I_max = 0.1 at once, in studies made before gas10-zeta and
+# gas10-imax (the paper's two rows) were separate recipes.
+VARIANTS = ["QS10", "QS100", "gas10", "gas100", "gas10-zeta", "gas10-imax", "gas10-lowdamp"]
+VARIANT_LABELS = {"gas10-lowdamp": "gas10-lowdamp (zeta 0.098 and I_max 0.1 at once: no paper row)"}
 variants = [v for v in VARIANTS if v in results["states"]]
-lines += ["", "## D variants (quasi-static compression, direct compression at 10 and 100 kPa)", ""]
+lines += ["", "## D variants (quasi-static compression; direct compression at 10 and 100 kPa, with zeta = 0.098 or I_max = 0.1)", ""]
 if not variants:
     lines.append("Not run: the study holds none of " + ", ".join(VARIANTS) + ".")
 else:
-    lines += ["| state | P kPa | Φ | z* | x0 % | x2 % |", "|---|---|---|---|---|---|",
+    lines += ["| state | P kPa | Φ | z* | x0 % | x2 % | Z(2) | M1 | M2 |",
+              "|---|---|---|---|---|---|---|---|---|",
               f"| D (paper) | {targets.get('D', {}).get('P_kPa', '-')} | {paper('D', 'Phi')} | "
-              f"{paper('D', 'z_star', 3)} | {paper('D', 'x0_percent', 2)} | - |"]
+              f"{paper('D', 'z_star', 3)} | {paper('D', 'x0_percent', 2)} | - | - | - | - |"]
     for s in (["D"] if "D" in results["states"] else []) + variants:
         r = results["states"][s]
         p_kpa = sample_stats(s, ["pressure_kPa"])
         p_kpa = "-" if p_kpa is None else f"{p_kpa['mean']:g}"
-        lines.append(f"| {s} | {p_kpa} | "
+        lines.append(f"| {VARIANT_LABELS.get(s, s)} | {p_kpa} | "
                      f"{fmt(r.get('phi'))} | {fmt(r.get('z_star'), 1, 3)} | "
-                     f"{fmt(r.get('x0'), 100, 2)} | {fmt(r.get('x2'), 100, 2)} |")
+                     f"{fmt(r.get('x0'), 100, 2)} | {fmt(r.get('x2'), 100, 2)} | "
+                     f"{fmt(r.get('Z2'))} | {fmt(r.get('M1'))} | {fmt(r.get('M2'))} |")
 
 # Wall time of each state (preparation of each sample, from DIR/<state>/s<k>.h5.wall.json).
 lines += ["", "## Wall time of each state", "",

@@ -33,8 +33,16 @@ std::string error_of(const std::string& text) {
 
 TEST(Recipe, EveryShippedStateParses) {
     const auto names = protocol::builtin_recipe_names();
-    for (const char* s : {"A", "A'", "B", "C", "D", "Z", "QS10", "QS100", "gas10", "gas100"})
+    for (const char* s : {"A", "A'", "B", "C", "D", "Z", "QS10", "QS100", "gas10", "gas100",
+                          "gas10-zeta", "gas10-imax"})
         EXPECT_NE(std::find(names.begin(), names.end(), s), names.end()) << s;
+    // The paper's D-variant rows change one thing each against gas10 (zeta 0.98, I_max 1e-3).
+    const protocol::RecipeParams zeta = protocol::load_recipe("gas10-zeta").params();
+    EXPECT_EQ(zeta.zeta, 0.098);
+    EXPECT_EQ(zeta.I_max, 1e-3);
+    const protocol::RecipeParams imax = protocol::load_recipe("gas10-imax").params();
+    EXPECT_EQ(imax.zeta, 0.98);
+    EXPECT_EQ(imax.I_max, 0.1);
     for (const auto& n : names) {
         const protocol::Recipe r = protocol::load_recipe(n);
         EXPECT_EQ(r.name, n);
