@@ -1,4 +1,5 @@
-file(GLOB GRANPACK_RECIPE_FILES ${CMAKE_SOURCE_DIR}/recipes/*.toml)
+# CONFIGURE_DEPENDS: an added or removed recipe re-runs the glob (no stale dependency).
+file(GLOB GRANPACK_RECIPE_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/recipes/*.toml)
 set(embedded ${CMAKE_CURRENT_BINARY_DIR}/builtin_recipes.cpp)
 add_custom_command(
   OUTPUT ${embedded}

@@ -7,6 +7,7 @@
 #include "granpack/version.hpp"
 #include "io/formats.hpp"
 #include "io/formats_picture.hpp"
+#include "io/validate.hpp"
 #include "md/equilibrium.hpp"
 #include "protocol/recipe.hpp"
 #include "protocol/stage.hpp"
@@ -146,6 +147,23 @@ json equilibrium_json(const Packing& p) {
         e[c.name] = {{"value", c.value}, {"threshold", c.threshold}, {"met", c.met()}};
     e["all_met"] = eq.all_met();
     return e;
+}
+
+/// A packing built or edited in Python enters the library as a file enters the readers:
+/// io::validate_packing and the geometric check (interpenetrating or piled-up spheres refused,
+/// stale contacts rebuilt with a warning). Errors raise ValueError naming the field.
+void check_entry(Packing& p) {
+    try {
+        io::validate_packing(p, "packing");
+        io::check_geometry_on_entry(p, "packing");
+    } catch (const io::FileError& e) {
+        throw py::value_error(e.what());
+    }
+}
+/// The same for functions that only read: checked on a copy, the caller's packing untouched.
+void check_entry(const Packing& p) {
+    Packing q = p;
+    check_entry(q);
 }
 
 /// A shipped recipe by name (A, B, ..., see recipes()) or a TOML file by path.
@@ -571,6 +589,7 @@ packing and {"equilibrium": criteria, "wall_s", "md_steps", "max_strain_rate"}.)
            const py::object& progress, const py::kwargs& fields) {
             const protocol::Recipe stage = one_stage_recipe(kind, fields);
             const protocol::RecipeParams params = recipe_named(name).params();
+            if (s.p.size() > 0) check_entry(s.p); // a lattice stage starts from nothing
             protocol::RecipeResult r;
             {
                 const protocol::Hooks hooks = hooks_for(progress);
@@ -593,6 +612,7 @@ values out of range raise ValueError naming them.)");
         [](PyPacking& s, const std::string& name, const py::object& progress,
            const py::kwargs& overrides) {
             const protocol::RecipeParams params = recipe_params(recipe_named(name), overrides);
+            check_entry(s.p);
             protocol::RecipeResult r;
             {
                 const protocol::Hooks hooks = hooks_for(progress);
@@ -613,6 +633,7 @@ keyword (max_time, I_max, probe_time, ...).)");
         "analyze",
         [](const PyPacking& s, bool curves, double rattler_tolerance, std::vector<double> dc,
            double fit_h_max, bool treatment_II, bool divalent_list, bool rigidity) {
+            check_entry(s.p);
             analysis::Options o;
             o.curves = curves;
             o.rattler_tolerance = rattler_tolerance;
@@ -641,6 +662,7 @@ curves=False leaves out the P(f), g(r), z(h) arrays; rigidity=True adds ranks an
     m.def(
         "backbone",
         [](const PyPacking& s, double rattler_tolerance, int min_contacts) {
+            check_entry(s.p);
             const analysis::Backbone b =
                 analysis::find_backbone(s.p, rattler_tolerance, min_contacts);
             return py::dict("rattler"_a = flags_to_numpy(b.rattler),
@@ -658,6 +680,7 @@ backbone_contacts (int), per-contact contact_in_backbone, and z, z_star, x0.)");
     m.def(
         "bond_order",
         [](const PyPacking& s, double dc) {
+            check_entry(s.p);
             analysis::BondOrder b;
             try {
                 b = analysis::bond_order(s.p, dc);
@@ -679,6 +702,7 @@ backbone_contacts (int), per-contact contact_in_backbone, and z, z_star, x0.)");
         "render",
         [](const PyPacking& s, const std::string& path, int size, double azimuth,
            double elevation) {
+            check_entry(s.p);
             const analysis::Backbone b = analysis::find_backbone(s.p);
             io::RenderOptions o;
             o.size = size;

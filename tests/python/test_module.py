@@ -79,6 +79,18 @@ def main():
     check(list(qc["pairs"][0]) == [1, 3] and qc["tangential_force"][0][0] == -1.0,
           "set_contacts stores i < j with T flipped")
 
+    # Packings made in Python are checked where they enter, as files are (issue 16).
+    nan_q = p.copy()
+    r = nan_q.positions
+    r[3, 0] = np.nan
+    nan_q.positions = r
+    msg = raises(ValueError, granpack.analyze, nan_q)
+    check("particles/position" in msg and "sphere 3" in msg, msg)
+    piled = p.copy()
+    piled.positions = np.ones((len(p), 3))
+    msg = raises(ValueError, granpack.run_stage, piled, "hold", time=1.0)
+    check("overlapping pairs" in msg or "overlap by" in msg, msg)
+
     # Files: errors name the file and the line.
     bad = os.path.join(work, "bad.xyz")
     with open(bad, "w") as f:
