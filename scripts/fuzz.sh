@@ -31,18 +31,40 @@ for t in "${TARGETS[@]}"; do
   # damaged files: a leak there is the library's, so packing_h5 does not count leaks.
   leaks=1
   [[ $t == packing_h5 ]] && leaks=0
+  # Raw bytes fed to Debian's libhdf5 crash it now and then inside the library (its defects,
+  # fuzz/libhdf5_crashes/): packing_h5 runs in fork mode, which keeps fuzzing after a crash, and
+  # every crashing input is then replayed alone and classified by where it crashed.
+  mode=()
+  # (fork mode ignores timeouts and out-of-memory by default: not here, they are ours)
+  [[ $t == packing_h5 ]] && mode=(-fork=1 -ignore_crashes=1 -ignore_timeouts=0 -ignore_ooms=0)
+  rm -f "$art"/crash-* "$art"/timeout-* "$art"/oom-* # count this run's findings only
   ASAN_OPTIONS=detect_leaks=$leaks:allocator_may_return_null=0 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    build-fuzz/fuzz/fuzz_$t "$work" -max_total_time="$SECONDS_EACH" -timeout=10 \
+    build-fuzz/fuzz/fuzz_$t "$work" "${mode[@]}" -max_total_time="$SECONDS_EACH" -timeout=10 \
       -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$art/" >"$log" 2>&1 || rc=$?
-  execs=$(grep -m1 'stat::number_of_executed_units' "$log" | awk '{print $2}')
-  echo "fuzz_$t: ${execs:-?} executions in ${SECONDS_EACH} s, exit $rc (log $log)"
-  # A crash inside Debian's libhdf5 (first frame after the sanitizer's interceptor is in the
-  # library) is the library's defect (fuzz/libhdf5_crashes/): reported, not failed.
-  first=$(grep -m1 -A4 -E 'ERROR: AddressSanitizer|runtime error' "$log" | grep -E '^ +#1 ' || true)
-  if ((rc != 0)) && [[ $t == packing_h5 && $first == *libhdf5* ]]; then
-    echo "fuzz_$t: crash inside libhdf5 (library defect, not failed): $(ls -t "$art" | head -1)"
+  if ((${#mode[@]})); then
+    execs=$(grep -E '^#[0-9]+:' "$log" | tail -1 | sed -E 's/^#([0-9]+):.*/\1/')
+    ours=0 lib=0
+    for a in "$art"/crash-*; do
+      [[ -e $a ]] || continue
+      replay=$(ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+               build-fuzz/fuzz/fuzz_$t "$a" 2>&1 || true)
+      first=$(grep -m1 -A4 -E 'ERROR: AddressSanitizer|runtime error' <<<"$replay" | grep -E '^ +#1 ' || true)
+      if [[ $first == *libhdf5* ]]; then
+        lib=$((lib + 1))
+      else
+        ours=$((ours + 1))
+        echo "fuzz_$t: crash outside libhdf5: $a"
+        grep -m6 -E 'ERROR|#[0-9] ' <<<"$replay" || true
+      fi
+    done
+    stuck=$(find "$art" -name 'timeout-*' -o -name 'oom-*' | wc -l)
+    echo "fuzz_$t: ${execs:-?} executions in ${SECONDS_EACH} s (fork mode), crashing inputs: $lib inside libhdf5 (library defects, not failed), $ours elsewhere, $stuck hangs or out-of-memory (log $log)"
     rc=0
+    ((ours == 0 && stuck == 0)) || rc=1
+  else
+    execs=$(grep -m1 'stat::number_of_executed_units' "$log" | awk '{print $2}')
+    echo "fuzz_$t: ${execs:-?} executions in ${SECONDS_EACH} s, exit $rc (log $log)"
   fi
   if ((rc != 0)); then
     failed+=("$t")

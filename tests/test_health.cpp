@@ -1,5 +1,6 @@
 // Run-health checks (md/health, geometry/state_check): a diverging or impossible run stops with
 // a message naming what broke, never with a crash or a silent non-physical result (issue 16).
+#include "edmd/stages.hpp"
 #include "fixtures.hpp"
 #include "geometry/lattice.hpp"
 #include "geometry/state_check.hpp"
@@ -163,4 +164,14 @@ TEST(Health, EquilibrateRefusesARunWithoutDissipation) {
     q.zeta = 0.0;
     q.mu = 0.3; // sliding dissipates: allowed
     EXPECT_NO_THROW(protocol::require_dissipation(q, "test"));
+}
+
+TEST(Health, EventDrivenStageWithANonFiniteVelocityStops) {
+    // A NaN velocity makes every collision time NaN: the event loop must neither hang nor hand
+    // the state on; the stage names the field.
+    Packing p = fcc_lattice(2, 0.45, 1.0, 5);
+    p.v[2].z() = std::nan("");
+    const std::string msg = blow_up_message([&] { edmd::mix(p, 2.0, 1); });
+    EXPECT_NE(msg.find("of sphere 2 is not finite"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("mix"), std::string::npos) << msg;
 }

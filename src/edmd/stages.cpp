@@ -25,18 +25,20 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 /// what happened and what to change rather than hand a broken state to the next stage.
 void check_state(const Packing& p, const char* stage, std::uint64_t collisions, bool overlaps) {
     const std::string bad = first_non_finite(p);
-    std::string what;
+    std::string what, cure;
     if (!bad.empty()) {
         what = "the " + bad + " is not finite";
+        cure = "Exact dynamics makes no NaN from finite data: check the velocities and positions "
+               "the stage started from (their file, or the stage before)";
     } else if (overlaps) {
         const double o = max_relative_overlap(p);
         if (o > 1e-6) what = "spheres overlap by " + std::to_string(o) + " of the contact distance";
+        cure = "Collisions pile up near jamming and round-off accumulates there: lower the growth "
+               "rate (gamma) or the target phi, or stop earlier (max_reduced_pressure)";
     }
     if (what.empty()) return;
     throw BlowUp(std::string(stage) + ": the event-driven run failed after " +
-                 std::to_string(collisions) + " collisions: " + what +
-                 ". Collisions pile up near jamming and round-off accumulates there: lower the "
-                 "growth rate (gamma) or the target phi, or stop earlier (max_reduced_pressure)");
+                 std::to_string(collisions) + " collisions: " + what + ". " + cure);
 }
 
 Window window(const EventStats& a, const EventStats& b, std::size_t n) {
