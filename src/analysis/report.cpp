@@ -58,6 +58,25 @@ json analyze(const Packing& p, const Options& opt, const TreatmentII* t2) {
     j["pressure_kPa"] = p.pressure_kPa;
     j["pressure_target"] = p.pressure_target;
     j["recipe"] = p.history();
+    // Series a stage measured step by step (pressure_path), read back from the file as stored.
+    if (!p.provenance.series.empty()) {
+        json all = json::array();
+        for (const auto& s : p.provenance.series) {
+            json cols = json::object();
+            for (const auto& c : s.columns)
+                cols[c.name] = c.values;
+            json reports = json::array();
+            for (const auto& r : s.reports)
+                reports.push_back(json::parse(r));
+            all.push_back({{"recipe", s.recipe},
+                           {"stage", s.index},
+                           {"kind", s.kind},
+                           {"steps", s.steps()},
+                           {"columns", cols},
+                           {"reports", reports}});
+        }
+        j["series"] = all;
+    }
 
     const contact::Stress s = contact::stress(p);
     j["pressure"] = s.pressure();

@@ -32,9 +32,34 @@ struct StageRecord {
     bool operator==(const StageRecord&) const = default;
 };
 
+/// One quantity of a series, one value per step.
+struct SeriesColumn {
+    std::string name;
+    std::vector<double> values;
+    bool operator==(const SeriesColumn&) const = default;
+};
+
+/// What a stage measured step by step (the pressure_path stage: one step per pressure): the
+/// same columns for every step, and per step a JSON report (the analysis at that step). A
+/// stage appends to its series while it runs, so a checkpoint taken between two steps holds
+/// the steps done and the stage resumes after them.
+struct StageSeries {
+    std::string recipe; ///< the recipe and stage that made it, as in StageRecord
+    int index = 0;
+    std::string kind;
+    /// Place in Provenance::stages of the record of the stage that made it: the series is
+    /// still being filled while that record does not exist yet.
+    int record = 0;
+    std::vector<SeriesColumn> columns;
+    std::vector<std::string> reports; ///< one JSON text per step
+    std::size_t steps() const { return reports.size(); }
+    bool operator==(const StageSeries&) const = default;
+};
+
 struct Provenance {
     std::vector<NamedValue> parameters; ///< every run parameter of the recipe that made it
     std::vector<StageRecord> stages;    ///< in the order they ran (a source's stages first)
+    std::vector<StageSeries> series;    ///< series measured by stages, in the order they ran
     bool operator==(const Provenance&) const = default;
 };
 

@@ -7,9 +7,11 @@
 #include <hdf5.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <sstream>
 #include <variant>
 #include <vector>
 
@@ -481,6 +483,90 @@ void read_provenance_v1(const Reader& rd, const std::string& path, Packing& p) {
     }
 }
 
+/// /series (docs/FORMAT.md): one group per stage series, written only when there is one (files
+/// without series keep their bytes).
+void write_series(Writer& w, const std::string& path, const std::vector<StageSeries>& all) {
+    const hid_t top = w.ordered_group(w.root(), "series");
+    w.attr_i64(top, "count", static_cast<long long>(all.size()));
+    for (std::size_t k = 0; k < all.size(); ++k) {
+        const StageSeries& s = all[k];
+        const hid_t g = w.ordered_group(top, std::to_string(k));
+        w.attr(g, "recipe", s.recipe);
+        w.attr_i64(g, "index", s.index);
+        w.attr(g, "kind", s.kind);
+        w.attr_i64(g, "record", s.record);
+        w.attr_i64(g, "steps", static_cast<long long>(s.steps()));
+        std::string names;
+        for (const auto& c : s.columns) {
+            if (c.values.size() != s.steps() || c.name == "reports" || c.name.empty() ||
+                c.name.find_first_of("/ .") != std::string::npos)
+                throw FileError(path + ": series " + std::to_string(k) + " column '" + c.name +
+                                "' is malformed");
+            names += (names.empty() ? "" : " ") + c.name;
+            w.dataset(g, c.name.c_str(), H5T_NATIVE_DOUBLE, c.values.data(), c.values.size(), 0);
+        }
+        w.attr(g, "columns", names);
+        // The step reports as one JSON array text (bytes), a dataset: attributes are limited to
+        // 64 kB and one report with its curves is tens of kB.
+        std::string text = "[";
+        for (std::size_t j = 0; j < s.reports.size(); ++j)
+            text += (j ? "," : "") + s.reports[j];
+        text += "]";
+        w.dataset(g, "reports", H5T_NATIVE_UCHAR, text.data(), text.size(), 0);
+    }
+}
+
+void read_series(const Reader& rd, Packing& p) {
+    const long long count = rd.attr_i64("series", "count");
+    if (count < 0 || count > 100000)
+        rd.fail("series@count", "is " + std::to_string(count) + ", not a series count");
+    for (long long k = 0; k < count; ++k) {
+        const std::string g = "series/" + std::to_string(k);
+        StageSeries s;
+        s.recipe = rd.attr_string(g.c_str(), "recipe");
+        s.index = static_cast<int>(rd.attr_i64(g.c_str(), "index"));
+        s.kind = rd.attr_string(g.c_str(), "kind");
+        const long long record = rd.attr_i64(g.c_str(), "record");
+        if (record < 0 || record > 1000000)
+            rd.fail(g + "@record", "is " + std::to_string(record) + ", not a stage record index");
+        s.record = static_cast<int>(record);
+        const long long steps = rd.attr_i64(g.c_str(), "steps");
+        if (steps < 1 || steps > 1000000)
+            rd.fail(g + "@steps", "is " + std::to_string(steps) + ", expected 1 to 1000000");
+        std::istringstream names(rd.attr_string(g.c_str(), "columns"));
+        for (std::string name; names >> name;) {
+            if (name == "reports" || name.find_first_of("/.") != std::string::npos)
+                rd.fail(g + "@columns", "names a column '" + name + "'");
+            for (const auto& c : s.columns)
+                if (c.name == name) rd.fail(g + "@columns", "names '" + name + "' twice");
+            const std::string ds = g + "/" + name;
+            hsize_t rows = 0;
+            SeriesColumn c{name, rd.read<double>(ds.c_str(), H5T_NATIVE_DOUBLE, 0, rows,
+                                                 static_cast<hsize_t>(steps))};
+            for (double x : c.values)
+                if (!std::isfinite(x)) rd.fail(ds, "holds a value that is not finite");
+            s.columns.push_back(std::move(c));
+        }
+        if (s.columns.empty()) rd.fail(g + "@columns", "names no column");
+        const std::string rp = g + "/reports";
+        hsize_t bytes = 0;
+        const auto raw = rd.read<unsigned char>(rp.c_str(), H5T_NATIVE_UCHAR, 0, bytes);
+        nlohmann::json reports;
+        try {
+            reports = nlohmann::json::parse(raw.begin(), raw.end());
+        } catch (const nlohmann::json::parse_error& e) {
+            rd.fail(rp, std::string("not JSON: ") + e.what());
+        }
+        if (!reports.is_array() || reports.size() != static_cast<std::size_t>(steps))
+            rd.fail(rp, "expected a JSON array of " + std::to_string(steps) + " step reports");
+        for (const auto& r : reports) {
+            if (!r.is_object()) rd.fail(rp, "a step report is not a JSON object");
+            s.reports.push_back(r.dump());
+        }
+        p.provenance.series.push_back(std::move(s));
+    }
+}
+
 } // namespace
 
 void write_packing(const std::string& path, const Packing& p) {
@@ -559,6 +645,7 @@ void write_packing(const std::string& path, const Packing& p) {
                 w.value(g, nv);
             }
         }
+        if (!p.provenance.series.empty()) write_series(w, path, p.provenance.series);
         w.close_groups();
     }
     std::error_code ec;
@@ -587,6 +674,7 @@ Packing read_packing(const std::string& path) {
         read_provenance(rd, p);
     else
         read_provenance_v1(rd, path, p);
+    if (rd.has("series")) read_series(rd, p);
     p.time = rd.attr("/", "time");
     p.steps = rd.attr_u64("/", "steps");
     hsize_t rows = 0;

@@ -140,6 +140,7 @@ Recipe parse_recipe(const std::string& text, const std::string& origin) {
                     st.fields[field] = from_toml(fv);
                     check_stage_field(sk, field, st.fields[field], where(fv, field));
                 }
+                check_required_fields(sk, st.fields, origin + ":" + std::to_string(st.line));
                 r.stages.push_back(st);
             }
         } else {

@@ -10,9 +10,20 @@ const std::vector<const StageKind*>& generated_stage_list();
 
 double StageContext::field(const std::string& name) const {
     const StageField* f = kind.find(name);
-    if (!f) throw std::logic_error("stage " + kind.name + " has no field " + name);
+    if (!f || f->list) throw std::logic_error("stage " + kind.name + " has no real field " + name);
     if (!spec.fields.contains(name)) return f->default_value;
     return f->check.number(spec.fields[name], spec.kind + "." + name);
+}
+
+std::vector<double> StageContext::list(const std::string& name) const {
+    const StageField* f = kind.find(name);
+    if (!f || !f->list) throw std::logic_error("stage " + kind.name + " has no list " + name);
+    if (!spec.fields.contains(name))
+        throw RecipeError(spec.kind + ": field '" + name + "': missing (a list is required)");
+    std::vector<double> out;
+    for (const auto& v : spec.fields[name])
+        out.push_back(f->check.number(v, spec.kind + "." + name));
+    return out;
 }
 
 const StageField* StageKind::find(const std::string& field) const {
@@ -33,6 +44,14 @@ StageField stage_field(std::string name, std::string unit, double default_value,
             std::move(doc)};
 }
 
+StageField stage_list_field(std::string name, std::string unit, const std::string& check,
+                            std::string doc) {
+    StageField f{std::move(name), std::move(unit), 0.0, Check::parse(Check::Type::real, check),
+                 std::move(doc)};
+    f.list = true;
+    return f;
+}
+
 const std::vector<const StageKind*>& stage_registry() {
     return generated_stage_list();
 }
@@ -49,7 +68,14 @@ const StageKind& stage_kind(const std::string& name, const std::string& where) {
 void check_stage_field(const StageKind& kind, const std::string& field, const nlohmann::json& v,
                        const std::string& where) {
     if (const StageField* f = kind.find(field)) {
-        f->check.number(v, where);
+        if (!f->list) {
+            f->check.number(v, where);
+            return;
+        }
+        if (!v.is_array() || v.empty())
+            throw RecipeError(where + ": expected a non-empty list of reals " + f->check.text());
+        for (std::size_t k = 0; k < v.size(); ++k)
+            f->check.number(v[k], where + " (element " + std::to_string(k + 1) + ")");
         return;
     }
     const ParameterDef* d = find_parameter(field);
@@ -61,6 +87,14 @@ void check_stage_field(const StageKind& kind, const std::string& field, const nl
     throw RecipeError(where + ": not a field of stage '" + kind.name + "'");
 }
 
+void check_required_fields(const StageKind& kind, const nlohmann::json& fields,
+                           const std::string& where) {
+    for (const auto& f : kind.fields)
+        if (f.list && !fields.contains(f.name))
+            throw RecipeError(where + ": field '" + f.name + "': missing (stage '" + kind.name +
+                              "' needs a list of reals " + f.check.text() + ")");
+}
+
 StageSpec make_stage(const std::string& kind, const nlohmann::json& fields,
                      const std::string& where) {
     StageSpec s;
@@ -70,6 +104,7 @@ StageSpec make_stage(const std::string& kind, const nlohmann::json& fields,
         check_stage_field(k, key, value, where + ": field '" + key + "'");
         s.fields[key] = value;
     }
+    check_required_fields(k, fields, where);
     return s;
 }
 
@@ -107,7 +142,10 @@ std::string stages_markdown() {
         t += "| field | unit | default | accepted | meaning |\n|---|---|---|---|---|\n";
         for (const auto& f : k->fields) {
             std::ostringstream d;
-            d << f.default_value;
+            if (f.list)
+                d << "(required list)";
+            else
+                d << f.default_value;
             t += "| `" + f.name + "` | " + f.unit + " | " + d.str() + " | " + f.check.text() +
                  " | " + f.doc + " |\n";
         }

@@ -12,13 +12,15 @@
 
 namespace granpack::protocol {
 
-/// One field a stage accepts in a recipe: all stage fields are reals.
+/// One field a stage accepts in a recipe: a real, or (list) a non-empty list of reals each
+/// checked against `check`.
 struct StageField {
     std::string name;
     std::string unit;
     double default_value = 0.0;
     Check check;
     std::string doc;
+    bool list = false; ///< a required list of reals (no default)
 };
 
 struct StageKind;
@@ -36,6 +38,8 @@ struct StageContext {
 
     /// The stage's field `name` from the recipe, or its default.
     double field(const std::string& name) const;
+    /// The stage's list field `name` (checked when the recipe was read).
+    std::vector<double> list(const std::string& name) const;
 };
 
 struct StageKind {
@@ -54,6 +58,10 @@ struct StageKind {
 StageField stage_field(std::string name, std::string unit, double default_value,
                        const std::string& check, std::string doc);
 
+/// A required list field: a non-empty list of reals, each within `check`.
+StageField stage_list_field(std::string name, std::string unit, const std::string& check,
+                            std::string doc);
+
 /// Every stage kind, by name.
 const std::vector<const StageKind*>& stage_registry();
 /// A stage kind by name; throws RecipeError naming the known ones.
@@ -63,6 +71,10 @@ const StageKind& stage_kind(const std::string& name, const std::string& where);
 /// RecipeError "<where>: ..." (with "not a field of stage 'KIND'" for others).
 void check_stage_field(const StageKind& kind, const std::string& field, const nlohmann::json& v,
                        const std::string& where);
+/// Every required (list) field of the kind is present in `fields`; throws RecipeError
+/// "<where>: field 'NAME': missing ...".
+void check_required_fields(const StageKind& kind, const nlohmann::json& fields,
+                           const std::string& where);
 /// A checked stage from its kind and fields (Python's run_stage; recipes go through
 /// parse_recipe, which names the line of each field).
 StageSpec make_stage(const std::string& kind, const nlohmann::json& fields,
