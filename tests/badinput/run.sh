@@ -172,6 +172,14 @@ printf 'name = "bad\n' >recipe_syntax.toml
 case_ recipe_syntax recipe_syntax.toml "recipe_syntax.toml:1" -- prepare recipe_syntax.toml --n 108 --out out.h5 -q
 printf 'name = "bad"\n[[stage]]\nkind = "teleport"\n' >recipe_unknown_stage.toml
 case_ recipe_unknown_stage recipe_unknown_stage.toml teleport -- prepare recipe_unknown_stage.toml --n 108 --out out.h5 -q
+# pressure_path (issue 14): a negative pressure, an empty list, no list; line 5 is the list.
+for pcase in "negative:[10, -3, 10]" "empty:[]" "string:\"10\""; do
+  pname=${pcase%%:*} plist=${pcase#*:}
+  printf 'name = "bad"\nsource = "A"\n[[stage]]\nkind = "pressure_path"\npressures = %s\n' "$plist" >"recipe_path_$pname.toml"
+  case_ "recipe_path_$pname" "recipe_path_$pname.toml" "recipe_path_$pname.toml:5: field 'pressures'" -- prepare "recipe_path_$pname.toml" --n 108 --from base.h5 --out out.h5 -q
+done
+printf 'name = "bad"\nsource = "A"\n[[stage]]\nkind = "pressure_path"\n' >recipe_path_missing.toml
+case_ recipe_path_missing recipe_path_missing.toml "field 'pressures': missing" -- prepare recipe_path_missing.toml --n 108 --from base.h5 --out out.h5 -q
 case_ opt_n_4 "--n" "--n" -- prepare A --n 4 --out out.h5 -q
 case_ opt_dc_0 "--dc" "positive" -- analyze base.h5 --dc 0
 case_ opt_tolerance_negative "--tolerance" ">= 0" -- analyze base.h5 --tolerance -1
