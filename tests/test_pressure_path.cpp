@@ -105,7 +105,7 @@ std::string error_of(const std::string& text) {
 
 } // namespace
 
-TEST(PressurePath, EveryPressureIsReachedInEquilibrium) {
+static void every_pressure_is_reached_in_equilibrium() {
     const PathRun& r = cycle();
     ASSERT_EQ(r.p.provenance.series.size(), 1u);
     const StageSeries& s = r.p.provenance.series.front();
@@ -131,7 +131,7 @@ TEST(PressurePath, EveryPressureIsReachedInEquilibrium) {
     EXPECT_TRUE(r.result.report.all_met());
 }
 
-TEST(PressurePath, DensityRisesUnderCompressionAndFallsOnTheWayBack) {
+static void density_rises_under_compression_and_falls_on_the_way_back() {
     const StageSeries& s = cycle().p.provenance.series.front();
     const auto& phi = column(s, "phi");
     for (std::size_t k = 1; k < kPath.size(); ++k) {
@@ -148,7 +148,7 @@ TEST(PressurePath, DensityRisesUnderCompressionAndFallsOnTheWayBack) {
 // Hertz contacts (MODEL.md section 2) at a fixed network: the mean normal force grows as P
 // (in reduced units of P a^2 it stays put), the mean deflection as P^(2/3), i.e. as 1/kappa.
 // Tested on the way up, 10 kPa to 10 MPa, where the frictionless network changes little.
-TEST(PressurePath, ForcesAndDeflectionsFollowHertzScaling) {
+static void forces_and_deflections_follow_hertz_scaling() {
     const StageSeries& s = cycle().p.provenance.series.front();
     const auto& P = column(s, "P_kPa");
     const auto& N = column(s, "mean_N");
@@ -163,7 +163,7 @@ TEST(PressurePath, ForcesAndDeflectionsFollowHertzScaling) {
     EXPECT_NEAR(h_exponent, 2.0 / 3.0, 0.03);
 }
 
-TEST(PressurePath, SeriesReadsBackAsRecorded) {
+static void series_reads_back_as_recorded() {
     const PathRun& r = cycle();
     const auto dir = std::filesystem::temp_directory_path() / "granpack_test_pressure_path";
     std::filesystem::create_directories(dir);
@@ -197,6 +197,27 @@ TEST(PressurePath, SeriesReadsBackAsRecorded) {
         EXPECT_THROW(io::write_packing((dir / "bad.h5").string(), bad), io::FileError);
     }
     std::filesystem::remove_all(dir);
+}
+
+// One cycle on the small packing (about 20 s), checked four ways; a single test so that ctest,
+// which runs each test in its own process, makes it once.
+TEST(PressurePath, CompressionCycleOnASmallFrictionlessPacking) {
+    {
+        SCOPED_TRACE("every pressure is reached in equilibrium");
+        every_pressure_is_reached_in_equilibrium();
+    }
+    {
+        SCOPED_TRACE("Phi rises under compression and falls on the way back");
+        density_rises_under_compression_and_falls_on_the_way_back();
+    }
+    {
+        SCOPED_TRACE("Hertz scaling of forces and deflections");
+        forces_and_deflections_follow_hertz_scaling();
+    }
+    {
+        SCOPED_TRACE("the series reads back as recorded");
+        series_reads_back_as_recorded();
+    }
 }
 
 TEST(PressurePath, ResumedFromAStepBoundaryEndsBitForBit) {

@@ -39,7 +39,10 @@ TEST(Recipe, EveryShippedStateParses) {
         const protocol::Recipe r = protocol::load_recipe(n);
         EXPECT_EQ(r.name, n);
         EXPECT_FALSE(r.stages.empty());
-        EXPECT_EQ(r.stages.back().kind, "equilibrate") << n;
+        // Every state ends in equilibrium (a pressure path equilibrates at each of its steps).
+        EXPECT_TRUE(r.stages.back().kind == "equilibrate" ||
+                    r.stages.back().kind == "pressure_path")
+            << n << ": " << r.stages.back().kind;
     }
     EXPECT_TRUE(std::isinf(protocol::load_recipe("Z").params().mu));
     EXPECT_EQ(protocol::load_recipe("C").source, "A");

@@ -71,6 +71,22 @@ std::string text_summary(const nlohmann::json& r) {
         }
         out += "\n";
     }
+    // A pressure path's series: one line per step (the full table and reports: --json).
+    if (r.contains("series"))
+        for (const auto& s : r["series"]) {
+            const auto& c = s["columns"];
+            out += fmt::format("  series of {} (recipe {}, stage {}), {} steps:\n",
+                               s.value("kind", ""), s.value("recipe", ""), s.value("stage", 0),
+                               s.value("steps", 0));
+            if (!c.contains("P_kPa") || !c.contains("phi") || !c.contains("z_star") ||
+                !c.contains("x0"))
+                continue;
+            for (std::size_t k = 0; k < c["P_kPa"].size(); ++k)
+                out +=
+                    fmt::format("    P = {:>8g} kPa   Phi = {:.5f}   z* = {:.4f}   x0 = {:.2f} %\n",
+                                c["P_kPa"][k].get<double>(), c["phi"][k].get<double>(),
+                                c["z_star"][k].get<double>(), 100.0 * c["x0"][k].get<double>());
+        }
     return out;
 }
 

@@ -136,7 +136,14 @@ json from_python(const py::handle& h, const std::string& key) {
         return x;
     }
     if (py::isinstance<py::str>(h)) return h.cast<std::string>();
-    throw py::type_error("parameter '" + key + "': expected a number or a string");
+    // A list of numbers: the list fields of stages (pressure_path's pressures).
+    if (py::isinstance<py::list>(h) || py::isinstance<py::tuple>(h)) {
+        json a = json::array();
+        for (const auto& e : h)
+            a.push_back(from_python(e, key));
+        return a;
+    }
+    throw py::type_error("parameter '" + key + "': expected a number, a string or a list");
 }
 
 json equilibrium_json(const Packing& p) {

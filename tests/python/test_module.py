@@ -102,6 +102,10 @@ def main():
     check("'time'" in msg and "outside" in msg, msg)
     msg = raises(ValueError, granpack.run_recipe, "A", n=32, zeta=2.0)
     check("zeta" in msg, msg)
+    # A list field from Python (pressure_path): refused when empty or negative, by name.
+    for bad_path in ([], [10.0, -1.0]):
+        msg = raises(ValueError, granpack.run_stage, p.copy(), "pressure_path", pressures=bad_path)
+        check("'pressures'" in msg, msg)
     # Provenance: the stage records of the file, and the history made from them.
     check([s["kind"] for s in p.stages] == ["lattice", "melt", "to_md", "equilibrate"],
           "stage records %s" % p.stages)
