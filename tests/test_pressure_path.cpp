@@ -266,3 +266,20 @@ TEST(PressurePath, BadPathIsRefusedNamingFileLineAndField) {
     EXPECT_NE(e.find("field 'pressures': missing"), std::string::npos) << e;
     EXPECT_EQ(error_of(path_recipe("[10, 1e4, 10]")), "");
 }
+
+// A step that does not reach equilibrium within max_time stops the run naming the step and
+// its pressure (no equilibrium in 0.01 tau: the probe alone lasts 2 tau).
+TEST(PressurePath, StepWithoutEquilibriumIsNamed) {
+    const protocol::Recipe rec =
+        protocol::parse_recipe(path_recipe("[10, 1000]\nmax_time = 0.01"), "pathtest.toml");
+    Packing p = small_A();
+    try {
+        protocol::run_recipe(rec, small(rec), p, {});
+        FAIL() << "a step cannot reach equilibrium in 0.01 tau";
+    } catch (const std::runtime_error& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find("pressure_path: step 1 of 2 (P = 10 kPa): equilibrate: no equilibrium"),
+                  std::string::npos)
+            << m;
+    }
+}

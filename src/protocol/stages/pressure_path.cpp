@@ -10,6 +10,7 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <typeinfo>
 #include <utility>
 
 namespace granpack::protocol {
@@ -133,11 +134,17 @@ std::vector<NamedValue> apply(const StageContext& c, Packing& p) {
             };
         try {
             last = equilibrate(q, p, hooks);
-        } catch (const std::runtime_error& e) {
+        } catch (const std::exception& e) {
             std::ostringstream m;
             m << "pressure_path: step " << k + 1 << " of " << path.size() << " (P = " << path[k]
-              << " kPa): " << e.what();
-            throw std::runtime_error(m.str());
+              << " kPa): ";
+            // A run that found no equilibrium within max_time (a plain runtime_error) is told
+            // with the step; errors of other types (a refused recipe, a blown-up run) keep their
+            // type, and so their exit code, and the step goes to the notes.
+            if (typeid(e) == typeid(std::runtime_error))
+                throw std::runtime_error(m.str() + e.what());
+            if (c.hooks.note) c.hooks.note(m.str() + "stopped");
+            throw;
         }
         c.result.max_strain_rate = std::max(c.result.max_strain_rate, last.max_strain_rate);
         const nlohmann::json report = step_report(p);
