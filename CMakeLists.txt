@@ -25,6 +25,10 @@ add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
 if(GRANPACK_WERROR)
   add_compile_options(-Werror)
 endif()
+# No fused multiply-add contraction anywhere: the contact law's vector kernels (contact/lanes*)
+# must give the scalar reference's bits on every ISA, and a -march=native build would otherwise
+# contract the scalar code (and not the kernels) differently.
+add_compile_options(-ffp-contract=off)
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 if(GRANPACK_NATIVE)
   add_compile_options(-march=native)

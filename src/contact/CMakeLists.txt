@@ -1,4 +1,13 @@
 # contact/ owns the contact law, the contacts a packing's overlaps imply and the stress of
 # contact forces. It calls only geometry/.
-add_library(granpack_contact STATIC overlaps.cpp stress.cpp)
+add_library(granpack_contact STATIC overlaps.cpp stress.cpp lanes.cpp lanes_avx2.cpp
+                                    lanes_avx512.cpp)
 target_link_libraries(granpack_contact PUBLIC granpack_geometry)
+# The lane kernels get their ISA per file (the rest of the build stays generic x86-64; lanes.cpp
+# picks one at run time). No -mfma: fused multiply-adds would change the bits (and the top level
+# sets -ffp-contract=off everywhere).
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set_source_files_properties(lanes_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mno-fma")
+  set_source_files_properties(lanes_avx512.cpp PROPERTIES COMPILE_OPTIONS
+                                                          "-mavx512f;-mno-fma")
+endif()

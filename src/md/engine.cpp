@@ -31,6 +31,7 @@ Engine::Engine(Packing& p, const Options& o, Modes modes)
         (!modes_.external_force.empty() && modes_.external_force.size() != n))
         throw std::invalid_argument("Engine: frozen and external_force need one entry per sphere");
     law_ = contact::Law::from(p.material);
+    isa_ = contact::kernel_isa();
     dt_ = o.dt > 0.0 ? o.dt : time_step(p, o.dt_factor);
     double mass = 0.0;
     for (std::size_t i = 0; i < n; ++i)
@@ -77,8 +78,7 @@ void Engine::after_build() {
         auto& b = touching_[t];
         b.k.resize(ke - kb);
         b.i.resize(ke - kb);
-        b.d.resize(ke - kb);
-        b.g.resize(ke - kb);
+        b.lanes.reserve(ke - kb);
     }
 }
 
@@ -103,7 +103,9 @@ void Engine::find_touching(int i0, int i1, Touching& buf) {
     const int* start = list_.start.data();
     int* bk = buf.k.data();
     int* bi = buf.i.data();
-    Vec3* bd = buf.d.data();
+    double* bdx = buf.lanes.col(contact::Col::dx);
+    double* bdy = buf.lanes.col(contact::Col::dy);
+    double* bdz = buf.lanes.col(contact::Col::dz);
     unsigned char* active = active_.data();
     const bool store = opt_.threads > 1;
     // Pairs of two frozen spheres move nothing: they are not evaluated, and their histories
@@ -129,7 +131,9 @@ void Engine::find_touching(int i0, int i1, Touching& buf) {
             // Branch-free compaction: always write, advance only when touching.
             bk[m] = k;
             bi[m] = i;
-            bd[m] = d;
+            bdx[m] = d[0];
+            bdy[m] = d[1];
+            bdz[m] = d[2];
             const bool both_frozen = i_frozen && fz[j];
             m += touching & !both_frozen;
             if (!touching & (active[k] != 0)) { // a contact opened: rare
@@ -148,50 +152,81 @@ void Engine::find_touching(int i0, int i1, Touching& buf) {
 
 template <bool Scatter>
 void Engine::contact_pass(Touching& buf) {
+    using contact::Col;
     const Vec3 rate = p_.cell.strain_rate();
-    const auto& v = p_.v;
-    const auto& w = p_.omega;
-    const auto& R = p_.R;
+    const Vec3* v = p_.v.data();
+    const Vec3* w = p_.omega.data();
+    const double* R = p_.R.data();
+    const int* nbr = list_.nbr.data();
+    contact::History* hist = list_.hist.data();
+    contact::Lanes& ln = buf.lanes;
+    const std::size_t s1 = ln.stride(), s2 = 2 * s1;
+    const double* dx = ln.col(Col::dx);
+    double *vx = ln.col(Col::vx), *wix = ln.col(Col::wix), *wjx = ln.col(Col::wjx);
+    double *Ri = ln.col(Col::Ri), *Rj = ln.col(Col::Rj), *meff = ln.col(Col::meff);
+    double* sqrt_Rstar = ln.col(Col::sqrt_Rstar);
+    double *Tx = ln.col(Col::Tx), *nx = ln.col(Col::nx), *hh = ln.col(Col::h);
+    double* sqrt_h = ln.col(Col::sqrt_h);
     const int count = buf.count;
-    // The history-free geometry of every touching pair first: its square roots and divisions
-    // are independent from pair to pair, so they overlap instead of lengthening each chain.
+    // Gather the pair data into columns; relative velocity as in the scalar law's caller:
+    // v_j - v_i + rate (.) d per component.
     for (int m = 0; m < count; ++m) {
-        const int i = buf.i[m], j = list_.nbr[buf.k[m]];
-        double meff = mono_meff_, sqrt_Rstar = mono_sqrt_Rstar_;
+        const int i = buf.i[m], k = buf.k[m], j = nbr[k];
+        for (int a = 0; a < 3; ++a) {
+            const std::size_t o = a * s1 + m;
+            vx[o] = (v[j][a] - v[i][a]) + rate[a] * dx[o];
+            wix[o] = w[i][a];
+            wjx[o] = w[j][a];
+            Tx[o] = hist[k].T[a];
+            nx[o] = hist[k].n[a];
+        }
+        Ri[m] = R[i];
+        Rj[m] = R[j];
+        hh[m] = hist[k].h;
+        sqrt_h[m] = hist[k].sqrt_h;
+        double me = mono_meff_, sr = mono_sqrt_Rstar_;
         if (!mono_) { // equal spheres (the paper's samples) skip a division and a square root
             const double mi = p_.mass(i), mj = p_.mass(j);
-            meff = mi * mj / (mi + mj);
-            sqrt_Rstar = std::sqrt(R[i] * R[j] / (R[i] + R[j]));
+            me = mi * mj / (mi + mj);
+            sr = std::sqrt(R[i] * R[j] / (R[i] + R[j]));
         }
-        buf.g[m] = contact::geometry(law_, buf.d[m], R[i] + R[j], meff, sqrt_Rstar);
+        meff[m] = me;
+        sqrt_Rstar[m] = sr;
     }
+    contact::evaluate_lanes(isa_, law_, dt_, ln, count);
+    // Write back in pair order: histories, then forces exactly as the scalar loop added them.
+    const double *Fx = ln.col(Col::Fx), *Qix = ln.col(Col::Qix), *Qjx = ln.col(Col::Qjx);
     Eigen::Matrix3d W = Eigen::Matrix3d::Zero();
     int block = count > 0 ? buf.i[0] / kVirialBlock : 0;
     for (int m = 0; m < count; ++m) {
         const int k = buf.k[m], i = buf.i[m];
-        const int j = list_.nbr[k];
+        const int j = nbr[k];
         if (i / kVirialBlock != block) {
             virial_blocks_[block] = W;
             W.setZero();
             block = i / kVirialBlock;
         }
-        const Vec3& d = buf.d[m];
-        // meff and sqrt(R*) are already in the geometry (alpha, K_N).
-        const contact::PairState ps{
-            d, v[j] - v[i] + rate.cwiseProduct(d), w[i], w[j], R[i], R[j], 0.0, 0.0};
-        const contact::Force f = contact::evaluate_touching(law_, ps, buf.g[m], dt_, list_.hist[k]);
+        contact::History& hk = hist[k];
+        hk.T = Vec3(Tx[m], Tx[s1 + m], Tx[s2 + m]);
+        hk.n = Vec3(nx[m], nx[s1 + m], nx[s2 + m]);
+        hk.h = hh[m];
+        hk.sqrt_h = sqrt_h[m];
         active_[k] = 1;
+        const Vec3 F(Fx[m], Fx[s1 + m], Fx[s2 + m]);
+        const Vec3 Qi(Qix[m], Qix[s1 + m], Qix[s2 + m]);
+        const Vec3 Qj(Qjx[m], Qjx[s1 + m], Qjx[s2 + m]);
+        const Vec3 d(dx[m], dx[s1 + m], dx[s2 + m]);
         if constexpr (Scatter) {
-            force_[i] -= f.F;
-            force_[j] += f.F;
-            torque_[i] += f.torque_i;
-            torque_[j] += f.torque_j;
+            force_[i] -= F;
+            force_[j] += F;
+            torque_[i] += Qi;
+            torque_[j] += Qj;
         } else {
-            pair_F_[k] = f.F;
-            pair_Qi_[k] = f.torque_i;
-            pair_Qj_[k] = f.torque_j;
+            pair_F_[k] = F;
+            pair_Qi_[k] = Qi;
+            pair_Qj_[k] = Qj;
         }
-        W.noalias() += f.F * d.transpose();
+        W.noalias() += F * d.transpose();
     }
     if (count > 0) virial_blocks_[block] = W;
 }

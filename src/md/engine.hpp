@@ -2,6 +2,7 @@
 // md/ owns soft-sphere molecular dynamics: the force loop, the integrator, the stress-controlled
 // cell and the equilibrium criteria. It may call geometry/, contact/, neighbor/.
 #include "contact/hertz_mindlin.hpp"
+#include "contact/lanes.hpp"
 #include "contact/stress.hpp"
 #include "geometry/packing.hpp"
 #include "neighbor/verlet.hpp"
@@ -94,14 +95,18 @@ class Engine {
     /// Separate from the contact pass because touching-or-not is a coin toss in a dense
     /// packing: a branch there mispredicts about every other pair.
     struct Touching {
-        std::vector<int> k, i;            ///< pair index and its row
-        std::vector<Vec3> d;              ///< branch vector r_j - r_i (nearest image)
-        std::vector<contact::Geometry> g; ///< filled by contact_pass
+        std::vector<int> k, i; ///< pair index and its row
+        /// Columns of the touching pairs for the lane kernel: find_touching writes the branch
+        /// vector r_j - r_i (nearest image), contact_pass the rest.
+        contact::Lanes lanes;
         int count = 0;
     };
     void find_touching(int i0, int i1, Touching& buf);
-    /// Pass 2: the contact law on the touching pairs. Scatter: add straight into force_ /
-    /// torque_ (one thread); otherwise store per pair and gather later. Virial in blocks.
+    /// Pass 2: the contact law on the touching pairs, in three loops: gather the pair data into
+    /// columns, the lane kernel (contact/lanes.hpp: 4 or 8 contacts per instruction, the same
+    /// bits as contact::evaluate), then write back histories and forces in pair order. Scatter: add
+    /// straight into force_ / torque_ (one thread); otherwise store per pair and gather later.
+    /// Virial in blocks.
     template <bool Scatter>
     void contact_pass(Touching& buf);
     void gather(int s0, int s1);
@@ -110,6 +115,7 @@ class Engine {
     Options opt_;
     Modes modes_;
     contact::Law law_;
+    contact::Isa isa_ = contact::Isa::scalar; ///< the lane kernel this CPU runs
     double dt_ = 0.0;
     double cell_mass_ = 1.0;
     VerletList list_;
