@@ -78,7 +78,8 @@ void Engine::after_build() {
         auto& b = touching_[t];
         b.k.resize(ke - kb);
         b.i.resize(ke - kb);
-        b.lanes.reserve(ke - kb);
+        b.d.resize(ke - kb);
+        b.lanes.reserve(kChunk);
     }
 }
 
@@ -103,9 +104,7 @@ void Engine::find_touching(int i0, int i1, Touching& buf) {
     const int* start = list_.start.data();
     int* bk = buf.k.data();
     int* bi = buf.i.data();
-    double* bdx = buf.lanes.col(contact::Col::dx);
-    double* bdy = buf.lanes.col(contact::Col::dy);
-    double* bdz = buf.lanes.col(contact::Col::dz);
+    Vec3* bd = buf.d.data();
     unsigned char* active = active_.data();
     const bool store = opt_.threads > 1;
     // Pairs of two frozen spheres move nothing: they are not evaluated, and their histories
@@ -131,9 +130,7 @@ void Engine::find_touching(int i0, int i1, Touching& buf) {
             // Branch-free compaction: always write, advance only when touching.
             bk[m] = k;
             bi[m] = i;
-            bdx[m] = d[0];
-            bdy[m] = d[1];
-            bdz[m] = d[2];
+            bd[m] = d;
             const bool both_frozen = i_frozen && fz[j];
             m += touching & !both_frozen;
             if (!touching & (active[k] != 0)) { // a contact opened: rare
@@ -161,72 +158,79 @@ void Engine::contact_pass(Touching& buf) {
     contact::History* hist = list_.hist.data();
     contact::Lanes& ln = buf.lanes;
     const std::size_t s1 = ln.stride(), s2 = 2 * s1;
-    const double* dx = ln.col(Col::dx);
-    double *vx = ln.col(Col::vx), *wix = ln.col(Col::wix), *wjx = ln.col(Col::wjx);
-    double *Ri = ln.col(Col::Ri), *Rj = ln.col(Col::Rj), *meff = ln.col(Col::meff);
-    double* sqrt_Rstar = ln.col(Col::sqrt_Rstar);
+    double *dx = ln.col(Col::dx), *vx = ln.col(Col::vx), *wix = ln.col(Col::wix);
+    double *wjx = ln.col(Col::wjx), *Ri = ln.col(Col::Ri), *Rj = ln.col(Col::Rj);
+    double *meff = ln.col(Col::meff), *sqrt_Rstar = ln.col(Col::sqrt_Rstar);
     double *Tx = ln.col(Col::Tx), *nx = ln.col(Col::nx), *hh = ln.col(Col::h);
     double* sqrt_h = ln.col(Col::sqrt_h);
-    const int count = buf.count;
-    // Gather the pair data into columns; relative velocity as in the scalar law's caller:
-    // v_j - v_i + rate (.) d per component.
-    for (int m = 0; m < count; ++m) {
-        const int i = buf.i[m], k = buf.k[m], j = nbr[k];
-        for (int a = 0; a < 3; ++a) {
-            const std::size_t o = a * s1 + m;
-            vx[o] = (v[j][a] - v[i][a]) + rate[a] * dx[o];
-            wix[o] = w[i][a];
-            wjx[o] = w[j][a];
-            Tx[o] = hist[k].T[a];
-            nx[o] = hist[k].n[a];
-        }
-        Ri[m] = R[i];
-        Rj[m] = R[j];
-        hh[m] = hist[k].h;
-        sqrt_h[m] = hist[k].sqrt_h;
-        double me = mono_meff_, sr = mono_sqrt_Rstar_;
-        if (!mono_) { // equal spheres (the paper's samples) skip a division and a square root
-            const double mi = p_.mass(i), mj = p_.mass(j);
-            me = mi * mj / (mi + mj);
-            sr = std::sqrt(R[i] * R[j] / (R[i] + R[j]));
-        }
-        meff[m] = me;
-        sqrt_Rstar[m] = sr;
-    }
-    contact::evaluate_lanes(isa_, law_, dt_, ln, count);
-    // Write back in pair order: histories, then forces exactly as the scalar loop added them.
     const double *Fx = ln.col(Col::Fx), *Qix = ln.col(Col::Qix), *Qjx = ln.col(Col::Qjx);
+    const int count = buf.count;
     Eigen::Matrix3d W = Eigen::Matrix3d::Zero();
     int block = count > 0 ? buf.i[0] / kVirialBlock : 0;
-    for (int m = 0; m < count; ++m) {
-        const int k = buf.k[m], i = buf.i[m];
-        const int j = nbr[k];
-        if (i / kVirialBlock != block) {
-            virial_blocks_[block] = W;
-            W.setZero();
-            block = i / kVirialBlock;
+    for (int c0 = 0; c0 < count; c0 += kChunk) {
+        const int nc = std::min(kChunk, count - c0);
+        const int* ck = buf.k.data() + c0;
+        const int* ci = buf.i.data() + c0;
+        const Vec3* cd = buf.d.data() + c0;
+        // Gather the pair data into columns; relative velocity as in the scalar law's caller:
+        // v_j - v_i + rate (.) d per component.
+        for (int m = 0; m < nc; ++m) {
+            const int i = ci[m], k = ck[m], j = nbr[k];
+            const contact::History& hk = hist[k];
+            for (int a = 0; a < 3; ++a) {
+                const std::size_t o = a * s1 + m;
+                dx[o] = cd[m][a];
+                vx[o] = (v[j][a] - v[i][a]) + rate[a] * cd[m][a];
+                wix[o] = w[i][a];
+                wjx[o] = w[j][a];
+                Tx[o] = hk.T[a];
+                nx[o] = hk.n[a];
+            }
+            Ri[m] = R[i];
+            Rj[m] = R[j];
+            hh[m] = hk.h;
+            sqrt_h[m] = hk.sqrt_h;
+            double me = mono_meff_, sr = mono_sqrt_Rstar_;
+            if (!mono_) { // equal spheres (the paper's samples) skip a division and a root
+                const double mi = p_.mass(i), mj = p_.mass(j);
+                me = mi * mj / (mi + mj);
+                sr = std::sqrt(R[i] * R[j] / (R[i] + R[j]));
+            }
+            meff[m] = me;
+            sqrt_Rstar[m] = sr;
         }
-        contact::History& hk = hist[k];
-        hk.T = Vec3(Tx[m], Tx[s1 + m], Tx[s2 + m]);
-        hk.n = Vec3(nx[m], nx[s1 + m], nx[s2 + m]);
-        hk.h = hh[m];
-        hk.sqrt_h = sqrt_h[m];
-        active_[k] = 1;
-        const Vec3 F(Fx[m], Fx[s1 + m], Fx[s2 + m]);
-        const Vec3 Qi(Qix[m], Qix[s1 + m], Qix[s2 + m]);
-        const Vec3 Qj(Qjx[m], Qjx[s1 + m], Qjx[s2 + m]);
-        const Vec3 d(dx[m], dx[s1 + m], dx[s2 + m]);
-        if constexpr (Scatter) {
-            force_[i] -= F;
-            force_[j] += F;
-            torque_[i] += Qi;
-            torque_[j] += Qj;
-        } else {
-            pair_F_[k] = F;
-            pair_Qi_[k] = Qi;
-            pair_Qj_[k] = Qj;
+        contact::evaluate_lanes(isa_, law_, dt_, ln, nc);
+        // Write back in pair order: histories, then forces exactly as the scalar loop added
+        // them (engine.hpp: the summation order per sphere is part of the results' bits).
+        for (int m = 0; m < nc; ++m) {
+            const int k = ck[m], i = ci[m];
+            const int j = nbr[k];
+            if (i / kVirialBlock != block) {
+                virial_blocks_[block] = W;
+                W.setZero();
+                block = i / kVirialBlock;
+            }
+            contact::History& hk = hist[k];
+            hk.T = Vec3(Tx[m], Tx[s1 + m], Tx[s2 + m]);
+            hk.n = Vec3(nx[m], nx[s1 + m], nx[s2 + m]);
+            hk.h = hh[m];
+            hk.sqrt_h = sqrt_h[m];
+            active_[k] = 1;
+            const Vec3 F(Fx[m], Fx[s1 + m], Fx[s2 + m]);
+            const Vec3 Qi(Qix[m], Qix[s1 + m], Qix[s2 + m]);
+            const Vec3 Qj(Qjx[m], Qjx[s1 + m], Qjx[s2 + m]);
+            if constexpr (Scatter) {
+                force_[i] -= F;
+                force_[j] += F;
+                torque_[i] += Qi;
+                torque_[j] += Qj;
+            } else {
+                pair_F_[k] = F;
+                pair_Qi_[k] = Qi;
+                pair_Qj_[k] = Qj;
+            }
+            W.noalias() += F * cd[m].transpose();
         }
-        W.noalias() += F * d.transpose();
     }
     if (count > 0) virial_blocks_[block] = W;
 }

@@ -96,11 +96,15 @@ class Engine {
     /// packing: a branch there mispredicts about every other pair.
     struct Touching {
         std::vector<int> k, i; ///< pair index and its row
-        /// Columns of the touching pairs for the lane kernel: find_touching writes the branch
-        /// vector r_j - r_i (nearest image), contact_pass the rest.
+        std::vector<Vec3> d;   ///< branch vector r_j - r_i (nearest image)
+        /// Columns for the lane kernel, one chunk of kChunk contacts at a time: the chunk's
+        /// columns (33 doubles a contact) stay in the first-level caches between the gather,
+        /// the kernel and the write-back, where one batch of all ~8000 contacts (2 MB) would
+        /// stream through memory three times.
         contact::Lanes lanes;
         int count = 0;
     };
+    static constexpr int kChunk = 128;
     void find_touching(int i0, int i1, Touching& buf);
     /// Pass 2: the contact law on the touching pairs, in three loops: gather the pair data into
     /// columns, the lane kernel (contact/lanes.hpp: 4 or 8 contacts per instruction, the same
