@@ -271,7 +271,8 @@ void Engine::compute_forces() {
             find_touching(bounds_[t], bounds_[t + 1], touching_[t]);
             contact_pass<false>(touching_[t]);
 #pragma omp barrier
-#pragma omp for schedule(static)
+            // No barrier of its own: the end of the region is the one that follows.
+#pragma omp for schedule(static) nowait
             for (int c = 0; c < nt; ++c)
                 gather(n * c / nt, n * (c + 1) / nt);
         }
