@@ -1,5 +1,5 @@
-// The lane kernel, 8 contacts per instruction. Compiled with -mavx512f -ffp-contract=off (and no
-// -mfma): see lanes_isa.hpp for why it includes nothing else.
+// The lane kernel, 8 contacts per instruction. Compiled with -mavx512f -ffp-contract=off (no fused
+// multiply-adds): see lanes_isa.hpp for why it includes nothing else.
 #include "contact/lanes_isa.hpp"
 
 #if defined(__x86_64__)
