@@ -2,6 +2,7 @@
 // codes. It may call every other layer.
 #include "cli/commands.hpp"
 #include "cli/format_commands.hpp"
+#include "cli/moduli.hpp"
 #include "cli/paper.hpp"
 
 #include <CLI/CLI.hpp>
@@ -20,6 +21,7 @@ int main(int argc, char** argv) {
     granpack::cli::add_bench(app);
     granpack::cli::add_format_commands(app);
     granpack::cli::add_paper(app);
+    granpack::cli::add_moduli(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -34,6 +36,7 @@ int main(int argc, char** argv) {
     try {
         if (const auto rc = granpack::cli::run_format_commands()) return *rc;
         if (const auto rc = granpack::cli::run_paper()) return *rc;
+        if (const auto rc = granpack::cli::run_moduli()) return *rc;
         return granpack::cli::run_selected(app);
     } catch (const granpack::cli::UsageError& e) {
         fmt::print(stderr, "granpack: {}\n", e.what());

@@ -6,7 +6,7 @@ find_library(GRANPACK_SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
 find_path(GRANPACK_SUITESPARSE_INCLUDE_DIR SuiteSparseQR.hpp PATH_SUFFIXES suitesparse REQUIRED)
 
 add_library(granpack_rigidity STATIC framework.cpp suitesparse.cpp mechanisms.cpp stiffness.cpp
-                                     rigidity.cpp networks.cpp)
+                                     rigidity.cpp networks.cpp moduli.cpp)
 target_include_directories(granpack_rigidity SYSTEM PUBLIC ${GRANPACK_SUITESPARSE_INCLUDE_DIR})
 target_link_libraries(granpack_rigidity
   PUBLIC granpack_analysis granpack_geometry granpack_contact nlohmann_json::nlohmann_json

@@ -40,6 +40,32 @@ Eigen::Matrix3d cross_matrix(const Vec3& v) {
 
 } // namespace
 
+ContactTangent contact_tangent(const Packing& p, const ContactState& c, bool friction) {
+    ContactTangent t;
+    const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+    const ContactGeometry g = contact_geometry(p, c);
+    const Vec3& n = g.n;
+    t.branch = g.branch;
+    const Vec3 T = friction ? Vec3(c.T - c.T.dot(n) * n) : Vec3::Zero();
+    t.F = c.N * n + T;
+    const Eigen::Matrix3d P = I - n * n.transpose();
+    // dF = A dr + B (dtheta_i + dtheta_j).
+    const Eigen::Matrix3d A = (c.N / g.r) * P - (n * T.transpose()) / g.r;
+    const Eigen::Matrix3d B = 0.5 * n.cross(T) * n.transpose();
+    t.dF << A, B, B;
+    // Moments: -R (dn x T + n x dT2) = R [ (1/r) [T]x P dr + 1/2 T n^T (dtheta_i + dtheta_j) ].
+    Eigen::Matrix<double, 3, 9> dM;
+    dM << cross_matrix(T) * P / g.r, 0.5 * T * n.transpose(), 0.5 * T * n.transpose();
+    // The lever arms l = R - h/2 shorten as the contact closes: dl = (1/2) n . dr_ij,
+    // so the moment -l n x T gains -(1/2) (n x T) n^T dr_ij on both spheres.
+    Eigen::Matrix<double, 3, 9> dL = Eigen::Matrix<double, 3, 9>::Zero();
+    dL.block<3, 3>(0, 0) = -0.5 * n.cross(T) * n.transpose();
+    const double li = contact::lever_arm(p.R[c.i], g.h), lj = contact::lever_arm(p.R[c.j], g.h);
+    t.dMi = li * dM + dL;
+    t.dMj = lj * dM + dL;
+    return t;
+}
+
 SparseMatrix geometric_stiffness(const Packing& p, const Framework& f) {
     using Mat = Eigen::Matrix<double, 15, 15>;
     std::vector<Eigen::Triplet<double>> trip;
@@ -47,12 +73,10 @@ SparseMatrix geometric_stiffness(const Packing& p, const Framework& f) {
     const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
     for (int k = 0; k < f.n_contacts(); ++k) {
         const ContactState& c = p.contacts[f.contact_ids[k]];
-        const ContactGeometry g = contact_geometry(p, c);
-        const Vec3& n = g.n;
-        const Vec3& d = g.branch;
-        const Vec3 T = f.friction ? Vec3(c.T - c.T.dot(n) * n) : Vec3::Zero();
-        const Vec3 F = c.N * n + T;
-        const Eigen::Matrix3d P = I - n * n.transpose();
+        const ContactTangent t = contact_tangent(p, c, f.friction);
+        const Vec3& d = t.branch;
+        const Vec3& F = t.F;
+        const Eigen::Matrix<double, 3, 9>& dF = t.dF;
         // Local columns: u_i (0), dtheta_i (3), u_j (6), dtheta_j (9), eps (12).
         // S maps them to s = (dr_ij, dtheta_i, dtheta_j).
         Eigen::Matrix<double, 9, 15> S = Eigen::Matrix<double, 9, 15>::Zero();
@@ -61,24 +85,11 @@ SparseMatrix geometric_stiffness(const Packing& p, const Framework& f) {
         S.block<3, 3>(0, 12) = -Eigen::Matrix3d(d.asDiagonal());
         S.block<3, 3>(3, 3) = I;
         S.block<3, 3>(6, 9) = I;
-        // dF = A dr + B (dtheta_i + dtheta_j).
-        const Eigen::Matrix3d A = (c.N / g.r) * P - (n * T.transpose()) / g.r;
-        const Eigen::Matrix3d B = 0.5 * n.cross(T) * n.transpose();
-        Eigen::Matrix<double, 3, 9> dF;
-        dF << A, B, B;
-        // Moments: -R (dn x T + n x dT2) = R [ (1/r) [T]x P dr + 1/2 T n^T (dtheta_i + dtheta_j) ].
-        Eigen::Matrix<double, 3, 9> dM;
-        dM << cross_matrix(T) * P / g.r, 0.5 * T * n.transpose(), 0.5 * T * n.transpose();
         const Eigen::Matrix3d Dd = d.asDiagonal();
         Eigen::Matrix<double, 3, 9> dE = -Dd * dF; // strain force -F_a r_a: change of F ...
         dE.block<3, 3>(0, 0) -= Eigen::Matrix3d(F.asDiagonal()); // ... and of the lever r_ij
         Eigen::Matrix<double, 15, 9> Y;
-        // The lever arms l = R - h/2 shorten as the contact closes: dl = (1/2) n . dr_ij,
-        // so the moment -l n x T gains -(1/2) (n x T) n^T dr_ij on both spheres.
-        Eigen::Matrix<double, 3, 9> dL = Eigen::Matrix<double, 3, 9>::Zero();
-        dL.block<3, 3>(0, 0) = -0.5 * n.cross(T) * n.transpose();
-        const double li = contact::lever_arm(p.R[c.i], g.h), lj = contact::lever_arm(p.R[c.j], g.h);
-        Y << -dF, li * dM + dL, dF, lj * dM + dL, dE;
+        Y << -dF, t.dMi, dF, t.dMj, dE;
         const Mat K2 = -(Y * S);
         // Scatter the columns that exist in this framework.
         int map[15];

@@ -26,6 +26,20 @@ SparseMatrix constitutive_stiffness(const SparseMatrix& G, const Eigen::VectorXd
 /// external pressure (the P dOmega term on the strains) is not included.
 SparseMatrix geometric_stiffness(const Packing& p, const Framework& f);
 
+/// One contact's part of K2 before it meets the degrees of freedom: the derivatives, with
+/// respect to s = (dr_ij, dtheta_i, dtheta_j), of the force F exerted by i on j and of the
+/// contact moments on i and on j, at fixed springs (the geometric terms listed above).
+/// geometric_stiffness and the elastic moduli (rigidity/moduli.hpp, six strain components)
+/// both assemble from it.
+struct ContactTangent {
+    Eigen::Matrix<double, 3, 9> dF;  ///< d F / d s
+    Eigen::Matrix<double, 3, 9> dMi; ///< d (moment on i) / d s, lever change included
+    Eigen::Matrix<double, 3, 9> dMj;
+    Vec3 F{0.0, 0.0, 0.0};      ///< N n + T (T made tangent; zero without friction)
+    Vec3 branch{0.0, 0.0, 0.0}; ///< r_ij
+};
+ContactTangent contact_tangent(const Packing& p, const ContactState& c, bool friction);
+
 /// Stability by Cholesky (MODEL.md section 7): the trivial translations removed by holding the
 /// translation of one free sphere (the one with the largest diagonal stiffness) when no sphere is
 /// fixed, and each divalent rolling mechanism blocked by a penalty lambda v v^T / |v|^2, lambda the

@@ -128,4 +128,68 @@ CholeskyResult sparse_cholesky(const SparseMatrix& K) {
     return out;
 }
 
+Eigen::MatrixXd cholesky_solve(const SparseMatrix& K, const Eigen::MatrixXd& B,
+                               CholeskyResult* info) {
+    CholeskyResult out;
+    if (K.rows() != K.cols() || B.rows() != K.rows())
+        throw std::invalid_argument("rigidity: Cholesky solve of mismatched sizes");
+    for (int j = 0; j < K.outerSize(); ++j)
+        out.max_diagonal = std::max(out.max_diagonal, K.coeff(j, j));
+    Eigen::MatrixXd X;
+    if (K.rows() == 0) {
+        out.factorised = true;
+        if (info) *info = out;
+        return Eigen::MatrixXd::Zero(0, B.cols());
+    }
+    SparseMatrix lower = K.triangularView<Eigen::Lower>();
+    const std::lock_guard<std::mutex> lock(factorisation_mutex());
+    const auto t0 = std::chrono::steady_clock::now();
+    Common c;
+    c.cc.print = 0;
+    cholmod_sparse* M = to_cholmod(lower, -1, &c.cc);
+    cholmod_factor* L = cholmod_l_analyze(M, &c.cc);
+    cholmod_l_factorize(M, L, &c.cc);
+    out.factorised = c.cc.status == CHOLMOD_OK && L->minor == L->n;
+    if (!out.factorised) out.failed_column = static_cast<long>(L->minor);
+    if (out.factorised) {
+        cholmod_dense* Bd =
+            cholmod_l_allocate_dense(B.rows(), B.cols(), B.rows(), CHOLMOD_REAL, &c.cc);
+        auto* bx = static_cast<double*>(Bd->x);
+        for (Eigen::Index j = 0; j < B.cols(); ++j)
+            for (Eigen::Index i = 0; i < B.rows(); ++i)
+                bx[i + j * B.rows()] = B(i, j);
+        cholmod_dense* Xd = cholmod_l_solve(CHOLMOD_A, L, Bd, &c.cc);
+        if (Xd) {
+            X.resize(B.rows(), B.cols());
+            const auto* xx = static_cast<const double*>(Xd->x);
+            for (Eigen::Index j = 0; j < B.cols(); ++j)
+                for (Eigen::Index i = 0; i < B.rows(); ++i)
+                    X(i, j) = xx[i + j * Xd->d];
+            cholmod_l_free_dense(&Xd, &c.cc);
+        } else {
+            out.factorised = false;
+        }
+        cholmod_l_free_dense(&Bd, &c.cc);
+        // Pivots, as sparse_cholesky reports them (a simplicial LDL^T may hold D < 0).
+        if (L->is_super) cholmod_l_change_factor(CHOLMOD_REAL, 1, 0, 1, 1, L, &c.cc);
+        const auto* Lp = static_cast<const SuiteSparse_long*>(L->p);
+        const auto* Lx = static_cast<const double*>(L->x);
+        out.min_pivot = std::numeric_limits<double>::infinity();
+        for (std::size_t j = 0; j < L->n; ++j) {
+            const double d = L->is_ll ? Lx[Lp[j]] * Lx[Lp[j]] : Lx[Lp[j]];
+            out.min_pivot = std::min(out.min_pivot, d);
+            out.max_pivot = std::max(out.max_pivot, d);
+        }
+        if (!(out.min_pivot > 0.0)) {
+            out.factorised = false;
+            X.resize(0, 0);
+        }
+    }
+    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    cholmod_l_free_factor(&L, &c.cc);
+    cholmod_l_free_sparse(&M, &c.cc);
+    if (info) *info = out;
+    return X;
+}
+
 } // namespace granpack::rigidity

@@ -3,6 +3,8 @@
 // mechanisms, stiffness and stability. It may call geometry/, contact/ and analysis/backbone.
 #include "rigidity/framework.hpp"
 
+#include <Eigen/Core>
+
 namespace granpack::rigidity {
 
 /// Numerical rank of a sparse matrix by SuiteSparseQR's rank-revealing multifrontal QR
@@ -26,5 +28,10 @@ struct CholeskyResult {
     double seconds = 0.0;      ///< wall time of analyse + factorise
 };
 CholeskyResult sparse_cholesky(const SparseMatrix& K);
+
+/// Solve K X = B for a symmetric positive definite K by CHOLMOD (lower triangle read), B dense.
+/// `info` (optional) gets the factorisation's result; X is empty when K is not positive definite.
+Eigen::MatrixXd cholesky_solve(const SparseMatrix& K, const Eigen::MatrixXd& B,
+                               CholeskyResult* info = nullptr);
 
 } // namespace granpack::rigidity

@@ -1,0 +1,211 @@
+// protocol/ owns the assembling procedures of MODEL.md section 6 as recipes of stages, and the
+// numerical experiments that drive a packing (treatment II, the divalent test of appendix D, the
+// finite-strain check of the elastic moduli). It may call every layer below it.
+#include "protocol/moduli_check.hpp"
+
+#include "analysis/forces.hpp"
+#include "contact/hertz_mindlin.hpp"
+#include "contact/stress.hpp"
+#include "md/engine.hpp"
+#include "md/equilibrium.hpp"
+#include "protocol/recipe.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <set>
+#include <stdexcept>
+#include <utility>
+
+namespace granpack::protocol {
+
+namespace {
+
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+using Pair = std::pair<int, int>;
+
+Vec6 voigt_stress(const Eigen::Matrix3d& s) {
+    Vec6 v;
+    v << s(0, 0), s(1, 1), s(2, 2), 0.5 * (s(1, 2) + s(2, 1)), 0.5 * (s(0, 2) + s(2, 0)),
+        0.5 * (s(0, 1) + s(1, 0));
+    return v;
+}
+
+struct Relaxed {
+    Vec6 sigma = Vec6::Zero();
+    bool converged = false;
+    long steps = 0;
+    std::set<Pair> contacts; ///< touching pairs at the end
+    std::set<Pair> sliding;  ///< of them at the Coulomb limit
+};
+
+/// Strain the cell by eps (diagonal, compression positive), affinely, loading the tangential
+/// springs with the affine relative displacement (the MD law loads them from velocities, and
+/// an imposed jump has none), then relax at fixed cell.
+Relaxed strain_and_relax(const Packing& p0, const Vec3& eps, const ModuliCheckOptions& o) {
+    Packing p = p0;
+    p.cell.Ldot.setZero();
+    for (auto& v : p.v)
+        v.setZero();
+    for (auto& w : p.omega)
+        w.setZero();
+    const contact::Law law = contact::Law::from(p.material);
+    if (!p.material.frictionless()) {
+        for (auto& c : p.contacts) {
+            if (c.h <= 0.0) continue;
+            const Vec3 d = p.cell.branch(p.r[c.i], p.r[c.j]);
+            const Vec3 n = d.normalized();
+            // Relative displacement of i with respect to j: eps . r_ij (rigidity_matrix's sign).
+            const Vec3 du = eps.cwiseProduct(d);
+            const double Rs = contact::Law::reduced_radius(p.R[c.i], p.R[c.j]);
+            const double kt = law.kt_ratio * law.normal_stiffness(c.h, Rs);
+            c.T += kt * (du - du.dot(n) * n);
+        }
+    }
+    const Vec3 scale = Vec3::Ones() - eps;
+    p.cell.L = p.cell.L.cwiseProduct(scale);
+    for (auto& r : p.r)
+        r = p.cell.wrap(r.cwiseProduct(scale));
+
+    RecipeParams rp;
+    rp.dt_factor = o.dt_factor;
+    rp.threads = o.threads;
+    md::Engine engine(p, md_options(rp, false));
+    md::EquilibriumThresholds thr;
+    thr.force = o.force_tolerance;
+    thr.moment = o.force_tolerance;
+    thr.stress = std::numeric_limits<double>::infinity(); // the cell is held: no stress target
+    thr.kinetic = o.kinetic_tolerance;
+    const auto max_steps = static_cast<long>(std::ceil(o.max_time / engine.dt()));
+    const int interval = std::max(1, o.check_interval);
+    Relaxed out;
+    while (out.steps < max_steps) {
+        engine.run(interval);
+        out.steps += interval;
+        engine.sync_contacts();
+        if (md::check_equilibrium(p, thr).all_met()) {
+            out.converged = true;
+            break;
+        }
+    }
+    engine.sync_contacts();
+    out.sigma = voigt_stress(contact::stress(p).contact);
+    for (const auto& c : p.contacts)
+        if (c.N > 0.0) {
+            out.contacts.insert({c.i, c.j});
+            if (analysis::at_coulomb_limit(c, p.material.mu)) out.sliding.insert({c.i, c.j});
+        }
+    return out;
+}
+
+double relative(const Vec6& a, const Vec6& ref) {
+    const double n = ref.norm();
+    return n > 0.0 ? (a - ref).norm() / n : 0.0;
+}
+
+} // namespace
+
+ModuliCheck check_moduli_md(const Packing& p, const rigidity::Moduli& m,
+                            const ModuliCheckOptions& o) {
+    if (!m.solved) throw std::invalid_argument("moduli check: the static tensor was not solved");
+    if (!(o.strain > 0.0 && o.strain < 1e-2))
+        throw std::invalid_argument("moduli check: strain must lie in (0, 1e-2)");
+    const auto t0 = std::chrono::steady_clock::now();
+    ModuliCheck out;
+    out.strain = o.strain;
+    std::set<Pair> start, start_sliding;
+    for (const auto& c : p.contacts)
+        if (c.N > 0.0) {
+            start.insert({c.i, c.j});
+            if (analysis::at_coulomb_limit(c, p.material.mu)) start_sliding.insert({c.i, c.j});
+        }
+    const rigidity::TensorSummary& ref = m.has_K2 ? m.K1K2 : m.K1;
+    struct Spec {
+        const char* name;
+        Vec3 S;
+        const char* modulus;
+    };
+    const Spec specs[] = {{"isotropic", Vec3(1, 1, 1), "B"},
+                          {"axial_x", Vec3(1, 0, 0), "C11"},
+                          {"deviatoric_xy", Vec3(1, -1, 0), "(C11+C22-C12-C21)/4"}};
+    auto scalar = [](const std::string& name, const Vec6& ds) {
+        if (name == "isotropic") return (ds[0] + ds[1] + ds[2]) / 9.0; // dp / d(tr eps)
+        if (name == "axial_x") return ds[0];
+        return 0.25 * (ds[0] - ds[1]);
+    };
+    for (const auto& s : specs) {
+        ModuliCheckCase c;
+        c.name = s.name;
+        c.pattern = s.S;
+        c.modulus = s.modulus;
+        const Relaxed plus = strain_and_relax(p, o.strain * s.S, o);
+        const Relaxed minus = strain_and_relax(p, -o.strain * s.S, o);
+        c.dsigma_md = (plus.sigma - minus.sigma) / (2.0 * o.strain);
+        Vec6 e6 = Vec6::Zero();
+        e6.head<3>() = s.S;
+        c.dsigma_K1 = m.K1.C * e6;
+        c.dsigma_K1K2 = ref.C * e6;
+        c.rel_diff_K1 = relative(c.dsigma_md, c.dsigma_K1);
+        c.rel_diff_K1K2 = relative(c.dsigma_md, c.dsigma_K1K2);
+        c.modulus_md = scalar(c.name, c.dsigma_md);
+        c.modulus_K1 = scalar(c.name, c.dsigma_K1);
+        c.modulus_K1K2 = scalar(c.name, c.dsigma_K1K2);
+        c.modulus_rel_diff = (c.modulus_md - c.modulus_K1K2) / c.modulus_K1K2;
+        c.converged = plus.converged && minus.converged;
+        c.steps = plus.steps + minus.steps;
+        for (const Relaxed* r : {&plus, &minus}) {
+            for (const auto& k : r->sliding)
+                c.newly_sliding += !start_sliding.count(k);
+            for (const auto& k : start)
+                c.opened += !r->contacts.count(k);
+            for (const auto& k : r->contacts)
+                c.formed += !start.count(k);
+        }
+        out.max_rel_diff = std::max(out.max_rel_diff, c.rel_diff_K1K2);
+        out.max_modulus_rel_diff = std::max(out.max_modulus_rel_diff, std::abs(c.modulus_rel_diff));
+        out.all_converged = out.all_converged && c.converged;
+        out.cases.push_back(c);
+    }
+    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return out;
+}
+
+nlohmann::json to_json(const ModuliCheck& c, const ModuliCheckOptions& o) {
+    auto vec = [](const Vec6& v) {
+        nlohmann::json a = nlohmann::json::array();
+        for (int i = 0; i < 6; ++i)
+            a.push_back(v[i]);
+        return a;
+    };
+    nlohmann::json cases = nlohmann::json::array();
+    for (const auto& k : c.cases)
+        cases.push_back({{"name", k.name},
+                         {"pattern", {k.pattern.x(), k.pattern.y(), k.pattern.z()}},
+                         {"modulus", k.modulus},
+                         {"dsigma_md", vec(k.dsigma_md)},
+                         {"dsigma_K1", vec(k.dsigma_K1)},
+                         {"dsigma_K1_K2", vec(k.dsigma_K1K2)},
+                         {"modulus_md", k.modulus_md},
+                         {"modulus_K1", k.modulus_K1},
+                         {"modulus_K1_K2", k.modulus_K1K2},
+                         {"rel_diff_K1", k.rel_diff_K1},
+                         {"rel_diff_K1_K2", k.rel_diff_K1K2},
+                         {"modulus_rel_diff", k.modulus_rel_diff},
+                         {"converged", k.converged},
+                         {"md_steps", k.steps},
+                         {"newly_sliding", k.newly_sliding},
+                         {"opened", k.opened},
+                         {"formed", k.formed}});
+    return {{"check_md",
+             {{"strain", c.strain},
+              {"force_tolerance", o.force_tolerance},
+              {"kinetic_tolerance", o.kinetic_tolerance},
+              {"max_time", o.max_time},
+              {"cases", cases},
+              {"max_rel_diff", c.max_rel_diff},
+              {"max_modulus_rel_diff", c.max_modulus_rel_diff},
+              {"all_converged", c.all_converged},
+              {"seconds", c.seconds}}}};
+}
+
+} // namespace granpack::protocol
