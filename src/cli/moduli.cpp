@@ -76,12 +76,15 @@ void add_moduli(CLI::App& app) {
     cmd->add_flag("--check-md", a.check_md,
                   "finite-strain check: strain the cell by +-e, relax by fixed-cell MD, compare "
                   "the stress increments with the tensor");
-    cmd->add_option("--strain", a.check.strain, "--check-md: strain amplitude e")
-        ->check(CLI::Range(1e-9, 1e-3))
+    cmd->add_option("--strain", a.check.strain,
+                    "--check-md: strain amplitude e; 0: min(1e-6, c <h>), c = 0.02 "
+                    "frictionless, 0.002 frictional")
+        ->check(CLI::Range(0.0, 1e-3))
         ->capture_default_str();
     cmd->add_option("--force-tolerance", a.check.force_tolerance,
-                    "--check-md: net force and moment on every sphere at equilibrium, P a^2")
-        ->check(CLI::PositiveNumber)
+                    "--check-md: net force and moment on every sphere at equilibrium, P a^2; "
+                    "0: 1e-4 <K_N> e a")
+        ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
     cmd->add_option("--max-time", a.check.max_time, "--check-md: MD time per relaxation, tau")
         ->check(CLI::PositiveNumber)
@@ -125,8 +128,9 @@ std::optional<int> run_moduli() {
     fmt::print("{}:\n", a.file);
     print_summary(m);
     if (a.check_md) {
-        fmt::print("MD check, strain +-{:g} (central difference), fixed cell, forces < {:g}:\n",
-                   check.strain, a.check.force_tolerance);
+        fmt::print("MD check, strain +-{:.3g} (central difference; <h> = {:.3g} a), fixed cell, "
+                   "forces < {:.3g} P a^2:\n",
+                   check.strain, check.mean_deflection, check.force_tolerance);
         fmt::print("{:>14} {:>22} {:>12} {:>12} {:>9} {:>9} {:>7} {:>6} {:>6} {:>9}\n", "case",
                    "modulus", "MD", "tensor", "diff", "|dsig|", "slid", "opened", "formed",
                    "converged");

@@ -42,7 +42,8 @@ struct Relaxed {
 /// Strain the cell by eps (diagonal, compression positive), affinely, loading the tangential
 /// springs with the affine relative displacement (the MD law loads them from velocities, and
 /// an imposed jump has none), then relax at fixed cell.
-Relaxed strain_and_relax(const Packing& p0, const Vec3& eps, const ModuliCheckOptions& o) {
+Relaxed strain_and_relax(const Packing& p0, const Vec3& eps, const ModuliCheckOptions& o,
+                         double force_tolerance, double kinetic_tolerance) {
     Packing p = p0;
     p.cell.Ldot.setZero();
     for (auto& v : p.v)
@@ -72,10 +73,10 @@ Relaxed strain_and_relax(const Packing& p0, const Vec3& eps, const ModuliCheckOp
     rp.threads = o.threads;
     md::Engine engine(p, md_options(rp, false));
     md::EquilibriumThresholds thr;
-    thr.force = o.force_tolerance;
-    thr.moment = o.force_tolerance;
+    thr.force = force_tolerance;
+    thr.moment = force_tolerance;
     thr.stress = std::numeric_limits<double>::infinity(); // the cell is held: no stress target
-    thr.kinetic = o.kinetic_tolerance;
+    thr.kinetic = kinetic_tolerance;
     const auto max_steps = static_cast<long>(std::ceil(o.max_time / engine.dt()));
     const int interval = std::max(1, o.check_interval);
     Relaxed out;
@@ -83,6 +84,8 @@ Relaxed strain_and_relax(const Packing& p0, const Vec3& eps, const ModuliCheckOp
         engine.run(interval);
         out.steps += interval;
         engine.sync_contacts();
+        for (const auto& c : p.contacts)
+            if (analysis::at_coulomb_limit(c, p.material.mu)) out.sliding.insert({c.i, c.j});
         if (md::check_equilibrium(p, thr).all_met()) {
             out.converged = true;
             break;
@@ -91,10 +94,7 @@ Relaxed strain_and_relax(const Packing& p0, const Vec3& eps, const ModuliCheckOp
     engine.sync_contacts();
     out.sigma = voigt_stress(contact::stress(p).contact);
     for (const auto& c : p.contacts)
-        if (c.N > 0.0) {
-            out.contacts.insert({c.i, c.j});
-            if (analysis::at_coulomb_limit(c, p.material.mu)) out.sliding.insert({c.i, c.j});
-        }
+        if (c.N > 0.0) out.contacts.insert({c.i, c.j});
     return out;
 }
 
@@ -108,17 +108,29 @@ double relative(const Vec6& a, const Vec6& ref) {
 ModuliCheck check_moduli_md(const Packing& p, const rigidity::Moduli& m,
                             const ModuliCheckOptions& o) {
     if (!m.solved) throw std::invalid_argument("moduli check: the static tensor was not solved");
-    if (!(o.strain > 0.0 && o.strain < 1e-2))
-        throw std::invalid_argument("moduli check: strain must lie in (0, 1e-2)");
+    if (!(o.strain >= 0.0 && o.strain < 1e-2))
+        throw std::invalid_argument("moduli check: strain must lie in [0, 1e-2)");
     const auto t0 = std::chrono::steady_clock::now();
     ModuliCheck out;
-    out.strain = o.strain;
     std::set<Pair> start, start_sliding;
+    int force_carrying = 0;
     for (const auto& c : p.contacts)
         if (c.N > 0.0) {
+            out.mean_deflection += c.h;
+            ++force_carrying;
             start.insert({c.i, c.j});
             if (analysis::at_coulomb_limit(c, p.material.mu)) start_sliding.insert({c.i, c.j});
         }
+    if (force_carrying > 0) out.mean_deflection /= force_carrying;
+    const double c_strain = p.material.frictionless() ? 0.02 : 0.002;
+    out.strain = o.strain > 0.0 ? o.strain : std::min(1e-6, c_strain * out.mean_deflection);
+    out.force_tolerance =
+        o.force_tolerance > 0.0 ? o.force_tolerance : 1e-4 * m.mean_KN * out.strain;
+    out.kinetic_tolerance = o.kinetic_tolerance > 0.0
+                                ? o.kinetic_tolerance
+                                : out.force_tolerance * out.force_tolerance / m.mean_KN;
+    if (!(out.strain > 0.0)) throw std::invalid_argument("moduli check: no deflection to scale e");
+    const double e = out.strain;
     const rigidity::TensorSummary& ref = m.has_K2 ? m.K1K2 : m.K1;
     struct Spec {
         const char* name;
@@ -138,9 +150,11 @@ ModuliCheck check_moduli_md(const Packing& p, const rigidity::Moduli& m,
         c.name = s.name;
         c.pattern = s.S;
         c.modulus = s.modulus;
-        const Relaxed plus = strain_and_relax(p, o.strain * s.S, o);
-        const Relaxed minus = strain_and_relax(p, -o.strain * s.S, o);
-        c.dsigma_md = (plus.sigma - minus.sigma) / (2.0 * o.strain);
+        const Relaxed plus =
+            strain_and_relax(p, e * s.S, o, out.force_tolerance, out.kinetic_tolerance);
+        const Relaxed minus =
+            strain_and_relax(p, -e * s.S, o, out.force_tolerance, out.kinetic_tolerance);
+        c.dsigma_md = (plus.sigma - minus.sigma) / (2.0 * e);
         Vec6 e6 = Vec6::Zero();
         e6.head<3>() = s.S;
         c.dsigma_K1 = m.K1.C * e6;
@@ -155,7 +169,7 @@ ModuliCheck check_moduli_md(const Packing& p, const rigidity::Moduli& m,
         c.steps = plus.steps + minus.steps;
         for (const Relaxed* r : {&plus, &minus}) {
             for (const auto& k : r->sliding)
-                c.newly_sliding += !start_sliding.count(k);
+                c.newly_sliding += !start_sliding.count(k) && !(r == &minus && plus.sliding.count(k));
             for (const auto& k : start)
                 c.opened += !r->contacts.count(k);
             for (const auto& k : r->contacts)
@@ -198,8 +212,10 @@ nlohmann::json to_json(const ModuliCheck& c, const ModuliCheckOptions& o) {
                          {"formed", k.formed}});
     return {{"check_md",
              {{"strain", c.strain},
-              {"force_tolerance", o.force_tolerance},
-              {"kinetic_tolerance", o.kinetic_tolerance},
+              {"strain_requested", o.strain},
+              {"mean_deflection", c.mean_deflection},
+              {"force_tolerance", c.force_tolerance},
+              {"kinetic_tolerance", c.kinetic_tolerance},
               {"max_time", o.max_time},
               {"cases", cases},
               {"max_rel_diff", c.max_rel_diff},

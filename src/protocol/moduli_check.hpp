@@ -20,10 +20,16 @@ namespace granpack::protocol {
 /// the packing until the net force and moment on every sphere are below `force_tolerance` and
 /// the kinetic energy below `kinetic_tolerance`. The central difference (sigma(+) - sigma(-)) / 2
 /// of the elastic contact stress is compared with C (e S).
+/// The strain must be small against the contact deflections, or the increments are not linear:
+/// a contact whose deflection h is below e a opens, and the tangential increment K_T e a, of
+/// order (e / h) N, takes contacts to the Coulomb limit. Hence the defaults (0 = automatic):
+/// e = min(1e-6, c <h>), c = 0.02 frictionless and 0.002 frictional (<h> the mean deflection of
+/// the force-carrying contacts); forces and moments relaxed below 1e-4 <K_N> e a, kinetic energy
+/// below (that)^2 / <K_N>.
 struct ModuliCheckOptions {
-    double strain = 1e-6;             ///< e
-    double force_tolerance = 1e-5;    ///< P a^2 (and P a^3 for moments)
-    double kinetic_tolerance = 1e-10; ///< P a^3 per particle
+    double strain = 0.0;            ///< e; 0: automatic
+    double force_tolerance = 0.0;   ///< P a^2 (and P a^3 for moments); 0: automatic
+    double kinetic_tolerance = 0.0; ///< P a^3 per particle; 0: automatic
     double max_time = 5000.0;         ///< tau of MD per relaxation at most
     int check_interval = 50;          ///< steps between checks
     double dt_factor = 0.1;           ///< as md::Options
@@ -43,13 +49,17 @@ struct ModuliCheckCase {
     double modulus_rel_diff = 0.0; ///< (modulus_md - modulus_K1K2) / modulus_K1K2
     bool converged = true;      ///< both relaxations met the criteria within max_time
     long steps = 0;             ///< MD steps of both relaxations
-    int newly_sliding = 0;      ///< contacts at the Coulomb limit after +e or -e and not before
+    int newly_sliding = 0;      ///< contacts at the Coulomb limit at some check of either
+                                ///< relaxation (every check_interval steps) and not at the start
     int opened = 0;             ///< force-carrying contacts at the start gone after +e or -e
     int formed = 0;             ///< contacts after +e or -e that were not there at the start
 };
 
 struct ModuliCheck {
-    double strain = 0.0;
+    double strain = 0.0; ///< e used
+    double force_tolerance = 0.0;
+    double kinetic_tolerance = 0.0;
+    double mean_deflection = 0.0; ///< <h> over force-carrying contacts, a
     std::vector<ModuliCheckCase> cases;
     double max_rel_diff = 0.0;   ///< over cases, against the tensor used (K1 + K2 when solved)
     double max_modulus_rel_diff = 0.0;

@@ -76,8 +76,8 @@ TensorSummary summarise(const Voigt6& C) {
 }
 
 namespace {
-
 using Triplets = std::vector<Eigen::Triplet<double>>;
+} // namespace
 
 /// Rigidity matrix with the six Voigt strain columns in place of the framework's three
 /// diagonal ones: du_ij = ... + eps . r_ij, eps = sum_J B_J eps_J (columns m .. m + 5).
@@ -166,6 +166,8 @@ SparseMatrix geometric_stiffness6(const Packing& p, const Framework& f) {
     K2.setFromTriplets(trip.begin(), trip.end());
     return K2;
 }
+
+namespace {
 
 /// Contact stiffness matrix, one 3 x 3 (1 x 1) block per contact in the row basis (n, t1, t2):
 /// diag(K_N, K_T, K_T), or with `sliding` for a contact at the Coulomb limit K_T (1 - s s^T) on

@@ -3,6 +3,7 @@
 // mechanisms, stiffness, stability and the static elastic moduli. It may call geometry/, contact/
 // and analysis/ (backbone; the Coulomb-limit test of analysis/forces.hpp).
 #include "geometry/packing.hpp"
+#include "rigidity/framework.hpp"
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
@@ -77,6 +78,15 @@ Moduli elastic_moduli(const Packing& p, const ModuliOptions& o = {});
 /// {"moduli": {...}}: every key documented in docs/ANALYSIS.md.
 nlohmann::json to_json(const Moduli& m);
 nlohmann::json tensor_json(const TensorSummary& t);
+
+/// The rigidity matrix of a framework (made with strains) with its three diagonal strain
+/// columns replaced by the six Voigt ones: columns 0 .. m-1 the particles' (m = f.columns - 3),
+/// m + J the strain eps_J; du_ij = ... + (sum_J B_J eps_J) r_ij.
+SparseMatrix rigidity_matrix6(const Packing& p, const Framework& f);
+
+/// The geometric stiffness K2 (rigidity/stiffness.hpp) in the layout of rigidity_matrix6:
+/// dr_ij = u~_j - u~_i - eps . r_ij and the strain forces -sum F . (B_J r_ij).
+SparseMatrix geometric_stiffness6(const Packing& p, const Framework& f);
 
 /// The strain matrix of Voigt component J (0..5): eps = sum_J B_J eps_J, B_3 = (e_y e_z^T +
 /// e_z e_y^T)/2 for the engineering shear eps_4 = 2 eps_yz, and so on.
