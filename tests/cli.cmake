@@ -19,3 +19,7 @@ if(NOT GRANPACK_NATIVE)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/digest.sh $<TARGET_FILE:granpack>)
   set_tests_properties(recipes_same_bits PROPERTIES TIMEOUT 600)
 endif()
+add_test(NAME moduli_cli
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/moduli.sh $<TARGET_FILE:granpack>
+                 ${CMAKE_SOURCE_DIR})
+set_tests_properties(moduli_cli PROPERTIES TIMEOUT 120)

@@ -5,3 +5,5 @@ granpack_add_test(test_recipe ${CMAKE_CURRENT_SOURCE_DIR}/test_recipe.cpp LIBS g
 granpack_add_test(test_divalent ${CMAKE_CURRENT_SOURCE_DIR}/test_divalent.cpp LIBS granpack_protocol)
 granpack_add_test(test_treatment2 ${CMAKE_CURRENT_SOURCE_DIR}/test_treatment2.cpp
                   LIBS granpack_protocol)
+granpack_add_test(test_moduli_check ${CMAKE_CURRENT_SOURCE_DIR}/test_moduli_check.cpp
+                  LIBS granpack_protocol)

@@ -46,8 +46,7 @@ void print_summary(const rigidity::Moduli& m) {
     fmt::print("pressure {:.5g} P; <K_N> = {:.5g} P a, <K_T> = {:.5g} P a; 1 P = {:g} MPa\n",
                m.stress.trace() / 3.0, m.mean_KN, m.mean_KT, mpa);
     print_tensor(m.has_K2 ? "relaxed tensor C, K1 + K2" : "relaxed tensor C, K1", t);
-    fmt::print("{:>22} {:>12} {:>12} {:>12} {:>12}\n", "", "B (P)", "G (P)", "B (MPa)",
-               "G (MPa)");
+    fmt::print("{:>22} {:>12} {:>12} {:>12} {:>12}\n", "", "B (P)", "G (P)", "B (MPa)", "G (MPa)");
     auto line = [&](const char* name, double B, double G) {
         fmt::print("{:>22} {:>12.5g} {:>12.5g} {:>12.5g} {:>12.5g}\n", name, B, G, B * mpa,
                    G * mpa);
@@ -137,9 +136,9 @@ std::optional<int> run_moduli() {
         for (const auto& c : check.cases)
             fmt::print("{:>14} {:>22} {:>12.5g} {:>12.5g} {:>8.3f}% {:>8.3f}% {:>7} {:>6} {:>6} "
                        "{:>9}\n",
-                       c.name, c.modulus, c.modulus_md, c.modulus_K1K2,
-                       100.0 * c.modulus_rel_diff, 100.0 * c.rel_diff_K1K2, c.newly_sliding,
-                       c.opened, c.formed, c.converged ? "yes" : "NO");
+                       c.name, c.modulus, c.modulus_md, c.modulus_K1K2, 100.0 * c.modulus_rel_diff,
+                       100.0 * c.rel_diff_K1K2, c.newly_sliding, c.opened, c.formed,
+                       c.converged ? "yes" : "NO");
     }
     return 0;
 }

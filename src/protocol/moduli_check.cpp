@@ -169,7 +169,8 @@ ModuliCheck check_moduli_md(const Packing& p, const rigidity::Moduli& m,
         c.steps = plus.steps + minus.steps;
         for (const Relaxed* r : {&plus, &minus}) {
             for (const auto& k : r->sliding)
-                c.newly_sliding += !start_sliding.count(k) && !(r == &minus && plus.sliding.count(k));
+                c.newly_sliding +=
+                    !start_sliding.count(k) && !(r == &minus && plus.sliding.count(k));
             for (const auto& k : start)
                 c.opened += !r->contacts.count(k);
             for (const auto& k : r->contacts)

@@ -30,29 +30,29 @@ struct ModuliCheckOptions {
     double strain = 0.0;            ///< e; 0: automatic
     double force_tolerance = 0.0;   ///< P a^2 (and P a^3 for moments); 0: automatic
     double kinetic_tolerance = 0.0; ///< P a^3 per particle; 0: automatic
-    double max_time = 5000.0;         ///< tau of MD per relaxation at most
-    int check_interval = 50;          ///< steps between checks
-    double dt_factor = 0.1;           ///< as md::Options
+    double max_time = 5000.0;       ///< tau of MD per relaxation at most
+    int check_interval = 50;        ///< steps between checks
+    double dt_factor = 0.1;         ///< as md::Options
     int threads = 1;
 };
 
 struct ModuliCheckCase {
-    std::string name;   ///< "isotropic", "axial_x", "deviatoric_xy"
-    Vec3 pattern;       ///< S: the strain is e S (compression positive)
+    std::string name;    ///< "isotropic", "axial_x", "deviatoric_xy"
+    Vec3 pattern;        ///< S: the strain is e S (compression positive)
     std::string modulus; ///< which scalar the case measures (B, C11, (C11+C22-C12-C21)/4)
     Eigen::Matrix<double, 6, 1> dsigma_md = Eigen::Matrix<double, 6, 1>::Zero();   ///< per unit e
     Eigen::Matrix<double, 6, 1> dsigma_K1 = Eigen::Matrix<double, 6, 1>::Zero();   ///< C_K1 S
     Eigen::Matrix<double, 6, 1> dsigma_K1K2 = Eigen::Matrix<double, 6, 1>::Zero(); ///< C_K1K2 S
     double modulus_md = 0.0, modulus_K1 = 0.0, modulus_K1K2 = 0.0;
-    double rel_diff_K1 = 0.0;   ///< |dsigma_md - dsigma_K1| / |dsigma_K1|
-    double rel_diff_K1K2 = 0.0; ///< the same against K1 + K2
+    double rel_diff_K1 = 0.0;      ///< |dsigma_md - dsigma_K1| / |dsigma_K1|
+    double rel_diff_K1K2 = 0.0;    ///< the same against K1 + K2
     double modulus_rel_diff = 0.0; ///< (modulus_md - modulus_K1K2) / modulus_K1K2
-    bool converged = true;      ///< both relaxations met the criteria within max_time
-    long steps = 0;             ///< MD steps of both relaxations
-    int newly_sliding = 0;      ///< contacts at the Coulomb limit at some check of either
-                                ///< relaxation (every check_interval steps) and not at the start
-    int opened = 0;             ///< force-carrying contacts at the start gone after +e or -e
-    int formed = 0;             ///< contacts after +e or -e that were not there at the start
+    bool converged = true;         ///< both relaxations met the criteria within max_time
+    long steps = 0;                ///< MD steps of both relaxations
+    int newly_sliding = 0;         ///< contacts at the Coulomb limit at some check of either
+                                   ///< relaxation (every check_interval steps) and not at the start
+    int opened = 0;                ///< force-carrying contacts at the start gone after +e or -e
+    int formed = 0;                ///< contacts after +e or -e that were not there at the start
 };
 
 struct ModuliCheck {
@@ -61,7 +61,7 @@ struct ModuliCheck {
     double kinetic_tolerance = 0.0;
     double mean_deflection = 0.0; ///< <h> over force-carrying contacts, a
     std::vector<ModuliCheckCase> cases;
-    double max_rel_diff = 0.0;   ///< over cases, against the tensor used (K1 + K2 when solved)
+    double max_rel_diff = 0.0; ///< over cases, against the tensor used (K1 + K2 when solved)
     double max_modulus_rel_diff = 0.0;
     bool all_converged = true;
     double seconds = 0.0;

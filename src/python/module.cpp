@@ -8,9 +8,11 @@
 #include "io/formats.hpp"
 #include "io/formats_picture.hpp"
 #include "md/equilibrium.hpp"
+#include "protocol/moduli_check.hpp"
 #include "protocol/recipe.hpp"
 #include "protocol/stage.hpp"
 #include "protocol/treatment2.hpp"
+#include "rigidity/moduli.hpp"
 #include "rigidity/rigidity.hpp"
 
 #include <nlohmann/json.hpp>
@@ -637,6 +639,30 @@ keyword (max_time, I_max, probe_time, ...).)");
         R"(The analysis report of docs/ANALYSIS.md as a dict (the JSON of granpack analyze --json,
 plus "equilibrium"): phi, z, z_star, x0, forces, pair_correlation, z_h, order, motifs, ...
 curves=False leaves out the P(f), g(r), z(h) arrays; rigidity=True adds ranks and stiffness.)");
+
+    m.def(
+        "moduli",
+        [](const PyPacking& s, bool sliding, bool check_md, double strain) {
+            rigidity::ModuliOptions o;
+            o.sliding = sliding;
+            json r;
+            {
+                py::gil_scoped_release nogil;
+                const rigidity::Moduli mo = rigidity::elastic_moduli(s.p, o);
+                r = rigidity::to_json(mo);
+                if (check_md && mo.solved) {
+                    protocol::ModuliCheckOptions co;
+                    co.strain = strain;
+                    r.update(protocol::to_json(protocol::check_moduli_md(s.p, mo, co), co));
+                }
+            }
+            return to_python(r);
+        },
+        "packing"_a, "sliding"_a = false, "check_md"_a = false, "strain"_a = 0.0,
+        R"(The static elastic tensor of docs/ANALYSIS.md "Elastic moduli" as a dict (the JSON of
+granpack moduli --json): {"moduli": {"K1": {"C": 6x6, "B", "G", ...}, "K1_K2": ..., "B", "G",
+"G_over_G_voigt", ...}}; sliding=True lets contacts at the Coulomb limit slide; check_md=True
+adds the finite-strain MD check ("check_md"; strain 0: automatic).)");
 
     m.def(
         "backbone",

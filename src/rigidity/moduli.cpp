@@ -189,7 +189,8 @@ SparseMatrix contact_matrix(const Packing& p, const Framework& f, bool sliding, 
             tangent_basis(g.n, t1, t2);
             const Vec3 T = c.T - c.T.dot(g.n) * g.n;
             const Eigen::Vector2d s = Eigen::Vector2d(T.dot(t1), T.dot(t2)).normalized();
-            const Eigen::Matrix2d Kt = K[r0 + 1] * (Eigen::Matrix2d::Identity() - s * s.transpose());
+            const Eigen::Matrix2d Kt =
+                K[r0 + 1] * (Eigen::Matrix2d::Identity() - s * s.transpose());
             for (int a = 0; a < 2; ++a)
                 for (int b = 0; b < 2; ++b)
                     if (Kt(a, b) != 0.0) trip.emplace_back(r0 + 1 + a, r0 + 1 + b, Kt(a, b));
@@ -244,7 +245,7 @@ SparseMatrix blocked_particle_block(const SparseMatrix& K, int m, const Framewor
 /// `lu`: K is not symmetric (K1 + K2), solve by sparse LU; otherwise CHOLMOD.
 bool condense(const SparseMatrix& K, int m, const Framework& f, const MechanismCount& mc,
               double scale, int held, bool lu, Voigt6& schur, Voigt6& affine, int& order) {
-    const Eigen::MatrixXd Kdense_e = Eigen::MatrixXd(K.rightCols(6));  // (m + 6) x 6
+    const Eigen::MatrixXd Kdense_e = Eigen::MatrixXd(K.rightCols(6));   // (m + 6) x 6
     const Eigen::MatrixXd Kdense_et = Eigen::MatrixXd(K.bottomRows(6)); // 6 x (m + 6)
     affine = Kdense_e.bottomRows(6);
     std::vector<int> keep;
@@ -313,9 +314,9 @@ Moduli elastic_moduli(const Packing& p, const ModuliOptions& o) {
         max_diag = std::max(max_diag, K1.coeff(j, j));
     for (std::size_t i = 0; i < f.first_column.size(); ++i)
         if (f.first_column[i] >= 0 &&
-            (out.held_sphere < 0 || K1.coeff(f.first_column[i], f.first_column[i]) >
-                                        K1.coeff(f.first_column[out.held_sphere],
-                                                 f.first_column[out.held_sphere])))
+            (out.held_sphere < 0 ||
+             K1.coeff(f.first_column[i], f.first_column[i]) >
+                 K1.coeff(f.first_column[out.held_sphere], f.first_column[out.held_sphere])))
             out.held_sphere = static_cast<int>(i);
     Voigt6 schur, affine;
     if (!condense(K1, m, f, mc, max_diag, out.held_sphere, false, schur, affine, out.order)) {
@@ -333,7 +334,9 @@ Moduli elastic_moduli(const Packing& p, const ModuliOptions& o) {
             // The Cauchy stress of the strained cell: sigma = W / V with V' = V (1 - tr eps),
             // so dsigma = dW / V + sigma tr(deps) (compression positive).
             Voigt6 cauchy = Voigt6::Zero();
-            const double sv[6] = {out.stress(0, 0), out.stress(1, 1), out.stress(2, 2),
+            const double sv[6] = {out.stress(0, 0),
+                                  out.stress(1, 1),
+                                  out.stress(2, 2),
                                   0.5 * (out.stress(1, 2) + out.stress(2, 1)),
                                   0.5 * (out.stress(0, 2) + out.stress(2, 0)),
                                   0.5 * (out.stress(0, 1) + out.stress(1, 0))};

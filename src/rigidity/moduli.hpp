@@ -19,15 +19,15 @@ using Voigt6 = Eigen::Matrix<double, 6, 6>;
 /// Isotropic projections of one tensor (docs/ANALYSIS.md "Elastic moduli").
 struct TensorSummary {
     Voigt6 C = Voigt6::Zero();
-    double B = 0.0;         ///< Voigt average bulk: (C11+C22+C33 + 2(C12+C13+C23)) / 9
-    double G = 0.0;         ///< Voigt average shear: (C11+C22+C33 - (C12+C13+C23) + 3(C44+C55+C66))/15
-    double B_reuss = 0.0;   ///< from S = C^-1: 1 / (S11+S22+S33 + 2(S12+S13+S23))
-    double G_reuss = 0.0;   ///< 15 / (4(S11+S22+S33) - 4(S12+S13+S23) + 3(S44+S55+S66))
-    bool reuss_defined = false;       ///< symmetric part of C positive definite
-    double anisotropy_index = 0.0;    ///< A^U = 5 G/G_reuss + B/B_reuss - 6 (0: isotropic)
-    double anisotropy_norm = 0.0;     ///< |C - C_iso| / |C| (Frobenius, Mandel form)
-    double asymmetry = 0.0;           ///< |C - C^T| / |C| (non-zero only with K2)
-    double deviatoric_xy = 0.0;       ///< (C11 + C22 - C12 - C21) / 4: response to (e, -e, 0)
+    double B = 0.0; ///< Voigt average bulk: (C11+C22+C33 + 2(C12+C13+C23)) / 9
+    double G = 0.0; ///< Voigt average shear: (C11+C22+C33 - (C12+C13+C23) + 3(C44+C55+C66))/15
+    double B_reuss = 0.0;          ///< from S = C^-1: 1 / (S11+S22+S33 + 2(S12+S13+S23))
+    double G_reuss = 0.0;          ///< 15 / (4(S11+S22+S33) - 4(S12+S13+S23) + 3(S44+S55+S66))
+    bool reuss_defined = false;    ///< symmetric part of C positive definite
+    double anisotropy_index = 0.0; ///< A^U = 5 G/G_reuss + B/B_reuss - 6 (0: isotropic)
+    double anisotropy_norm = 0.0;  ///< |C - C_iso| / |C| (Frobenius, Mandel form)
+    double asymmetry = 0.0;        ///< |C - C^T| / |C| (non-zero only with K2)
+    double deviatoric_xy = 0.0;    ///< (C11 + C22 - C12 - C21) / 4: response to (e, -e, 0)
 };
 
 /// A tensor from its components: projections, Reuss averages, anisotropy.
@@ -51,19 +51,19 @@ struct Moduli {
     bool sliding = false; ///< the option used
     int n = 0;
     int n_backbone = 0;
-    int contacts = 0;          ///< backbone contacts
-    int sliding_contacts = 0;  ///< of them at the Coulomb limit
+    int contacts = 0;           ///< backbone contacts
+    int sliding_contacts = 0;   ///< of them at the Coulomb limit
     int blocked_mechanisms = 0; ///< divalent rolling mechanisms blocked by a penalty
     int held_sphere = -1;       ///< sphere whose translation was held
     int order = 0;              ///< order of the particle system solved
     double volume = 0.0;        ///< cell volume, a^3
     Eigen::Matrix3d stress = Eigen::Matrix3d::Zero(); ///< elastic contact stress, P
-    double pressure_kPa = 0.0;  ///< the physical P the reduced unit stands for
-    double mean_KN = 0.0;       ///< <K_N> over backbone contacts, P a
-    double mean_KT = 0.0;       ///< <K_T> (elastic value, sliding or not), P a
-    TensorSummary K1;           ///< relaxed, constitutive stiffness only
-    TensorSummary K1_affine;    ///< Voigt (affine) estimate: K_ee / V
-    TensorSummary K1K2;         ///< relaxed with K1 + K2, Cauchy stress increment
+    double pressure_kPa = 0.0; ///< the physical P the reduced unit stands for
+    double mean_KN = 0.0;      ///< <K_N> over backbone contacts, P a
+    double mean_KT = 0.0;      ///< <K_T> (elastic value, sliding or not), P a
+    TensorSummary K1;          ///< relaxed, constitutive stiffness only
+    TensorSummary K1_affine;   ///< Voigt (affine) estimate: K_ee / V
+    TensorSummary K1K2;        ///< relaxed with K1 + K2, Cauchy stress increment
     TensorSummary K1K2_affine;
     bool has_K2 = false;
     double seconds = 0.0;

@@ -54,6 +54,12 @@ def main():
         check(q.tangential_forces_known == (ext == "h5"), "tangential flag " + ext)
         if ext != "dump":
             check(np.array_equal(q.velocities, p.velocities), "velocities " + ext)
+    # Elastic moduli: the same dict as `granpack moduli --json`; Voigt bounds the relaxed K1.
+    mod = granpack.moduli(p)["moduli"]
+    check(mod["solved"] and len(mod["K1"]["C"]) == 6, "moduli tensor")
+    check(mod["K1"]["B"] < mod["K1_affine"]["B"] and mod["K1"]["G"] < mod["K1_affine"]["G"],
+          "Voigt bounds the relaxed moduli")
+    check(granpack.moduli(p, sliding=True)["moduli"]["sliding"], "moduli sliding option")
     imported = granpack.analyze(granpack.load(os.path.join(work, "rt.xyz")), curves=False)
     check(imported["forces"]["M_1"] is None, "M_1 is None without tangential forces")
     check(abs(imported["z"] - granpack.analyze(p, curves=False)["z"]) < 1e-12,

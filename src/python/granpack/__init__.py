@@ -19,6 +19,7 @@ from ._granpack import (  # noqa: F401
     equilibrate,
     fcc_lattice,
     load,
+    moduli,
     recipe_defaults,
     recipes,
     render,
@@ -29,5 +30,5 @@ from ._granpack import (  # noqa: F401
 
 __all__ = [
     "FileError", "Packing", "analyze", "backbone", "bond_order", "equilibrate", "fcc_lattice",
-    "load", "recipe_defaults", "recipes", "render", "run_recipe", "run_stage", "save",
+    "load", "moduli", "recipe_defaults", "recipes", "render", "run_recipe", "run_stage", "save",
 ]
