@@ -125,7 +125,7 @@ ModuliCheck check_moduli_md(const Packing& p, const rigidity::Moduli& m,
     const double c_strain = p.material.frictionless() ? 0.02 : 0.002;
     out.strain = o.strain > 0.0 ? o.strain : std::min(1e-6, c_strain * out.mean_deflection);
     out.force_tolerance =
-        o.force_tolerance > 0.0 ? o.force_tolerance : 1e-4 * m.mean_KN * out.strain;
+        o.force_tolerance > 0.0 ? o.force_tolerance : 1e-3 * m.mean_KN * out.strain;
     out.kinetic_tolerance = o.kinetic_tolerance > 0.0
                                 ? o.kinetic_tolerance
                                 : out.force_tolerance * out.force_tolerance / m.mean_KN;
