@@ -7,3 +7,5 @@ granpack_add_test(test_treatment2 ${CMAKE_CURRENT_SOURCE_DIR}/test_treatment2.cp
                   LIBS granpack_protocol)
 granpack_add_test(test_pressure_path ${CMAKE_CURRENT_SOURCE_DIR}/test_pressure_path.cpp
                   LIBS granpack_protocol granpack_io)
+granpack_add_test(test_moduli_check ${CMAKE_CURRENT_SOURCE_DIR}/test_moduli_check.cpp
+                  LIBS granpack_protocol)
