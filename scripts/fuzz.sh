@@ -49,7 +49,9 @@ for t in "${TARGETS[@]}"; do
       [[ -e $a ]] || continue
       replay=$(ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
                build-fuzz/fuzz/fuzz_$t "$a" 2>&1 || true)
-      first=$(grep -m1 -A4 -E 'ERROR: AddressSanitizer|runtime error' <<<"$replay" | grep -E '^ +#1 ' || true)
+      # the first frame that is neither the sanitizer's interceptor nor libc's own copy
+      first=$(grep -A12 -E 'ERROR: AddressSanitizer|runtime error' <<<"$replay" | grep -E '^ +#[0-9]+ ' |
+              grep -vE '__interceptor_|__asan|__sanitizer|sysdeps/|libc\.so' | head -1 || true)
       if [[ $first == *libhdf5* ]]; then
         lib=$((lib + 1))
       else

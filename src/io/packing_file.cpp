@@ -190,9 +190,16 @@ class Reader {
         if (!has_path(name)) fail(name, "missing");
         Handle ds(H5Dopen2(file_, name, H5P_DEFAULT), H5Dclose);
         if (ds < 0) fail(name, "cannot open (not a dataset?)");
+        std::size_t element_bytes = 0;
         {
             Handle ftype(H5Dget_type(ds), H5Tclose);
             check_class(name, ftype, H5Tget_class(type) == H5T_INTEGER);
+            // A damaged header can declare a number of any size: the library's conversion
+            // buffer would follow it (fuzzing: 2 GB allocated inside H5Dread).
+            element_bytes = H5Tget_size(ftype);
+            if (element_bytes == 0 || element_bytes > 16)
+                fail(name, "has elements of " + std::to_string(element_bytes) +
+                               " bytes, not a number of at most 16 bytes");
         }
         Handle space(H5Dget_space(ds), H5Sclose);
         if (space < 0) fail(name, "cannot read its shape");
@@ -222,6 +229,22 @@ class Reader {
         if (need > 64.0 * static_cast<double>(file_bytes_) + 1048576.0)
             fail(name, "declares " + std::to_string(rows) + " rows, more than a file of " +
                            std::to_string(file_bytes_) + " bytes can hold");
+        {
+            // Chunked storage: libhdf5 allocates a whole chunk to read any part of it, and a
+            // chunk's size comes from the (possibly damaged) header, not from the data.
+            Handle plist(H5Dget_create_plist(ds), H5Pclose);
+            if (plist >= 0 && H5Pget_layout(plist) == H5D_CHUNKED) {
+                hsize_t chunk[2] = {0, 0};
+                if (H5Pget_chunk(plist, rank, chunk) != rank)
+                    fail(name, "has an unreadable chunk layout");
+                double bytes = static_cast<double>(element_bytes);
+                for (int k = 0; k < rank; ++k)
+                    bytes *= static_cast<double>(chunk[k]);
+                if (bytes > 64.0 * 1048576.0)
+                    fail(name, "is stored in chunks of " + std::to_string(bytes / 1048576.0) +
+                                   " MB, more than the 64 MB this reader accepts");
+            }
+        }
         std::vector<T> out(rows * (cols ? cols : 1));
         if (!out.empty() && H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
             fail(name, "cannot read");

@@ -5,6 +5,7 @@
 #include "md/equilibrium.hpp"
 #include "protocol/recipe.hpp"
 #include "protocol/stage.hpp"
+#include "rigidity/moduli.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -26,10 +27,15 @@ nlohmann::json step_report(Packing& p) {
     std::swap(series, p.provenance.series);
     nlohmann::json report = analysis::analyze(p);
     std::swap(series, p.provenance.series);
-    // ELASTIC MODULI: the single place where the per-step analysis is assembled. When
-    // rigidity::elastic_moduli(const Packing&, ...) lands, add its JSON here, e.g.
-    //     report["moduli"] = to_json(rigidity::elastic_moduli(p, ...));
-    // and, if wanted, its B and G as columns in step_row below.
+    // The elastic moduli at each pressure (companion paper III; docs/ANALYSIS.md "Elastic
+    // moduli"): the static tensor of the backbone, contacts at the Coulomb limit elastic.
+    try {
+        report.update(rigidity::to_json(rigidity::elastic_moduli(p)));
+        // Wall time is not state: equal states give equal files (a resumed path included).
+        report["moduli"].erase("seconds");
+    } catch (const std::invalid_argument& e) {
+        report["moduli"] = {{"solved", false}, {"failure", e.what()}};
+    }
     return report;
 }
 
@@ -78,6 +84,14 @@ std::vector<std::pair<std::string, double>> step_row(const Packing& p, const Rec
         {"mean_N", sum_N / nc},
         {"mean_h", sum_h / nc},
         {"pressure", report.at("pressure").get<double>()}};
+    // B, G and their Voigt estimates (units of P, the relaxed K1 + K2 tensor; 0 when the
+    // tensor could not be solved).
+    const nlohmann::json* m = report.contains("moduli") ? &report.at("moduli") : nullptr;
+    for (const char* k : {"B", "G", "B_voigt", "G_voigt"}) {
+        double v = 0.0;
+        if (m && m->value("solved", false) && m->contains(k)) v = m->at(k).get<double>();
+        row.emplace_back(k, v);
+    }
     for (const auto& c : eq.criteria)
         row.emplace_back("eq_" + c.name, c.value);
     row.emplace_back("md_steps", static_cast<double>(p.progress.stage_steps));
