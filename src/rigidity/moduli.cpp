@@ -13,6 +13,8 @@
 #include <Eigen/Dense>
 #include <Eigen/SparseLU>
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -142,19 +144,8 @@ SparseMatrix geometric_stiffness6(const Packing& p, const Framework& f) {
         }
         const Eigen::Matrix<double, 18, 18> K2 = -(Y * S);
         int map[18];
-        for (int a = 0; a < 18; ++a)
-            map[a] = -1;
-        const int ci = f.first_column[c.i], cj = f.first_column[c.j];
-        for (int a = 0; a < 3; ++a) {
-            if (ci >= 0) {
-                map[a] = ci + a;
-                if (f.friction) map[3 + a] = ci + 3 + a;
-            }
-            if (cj >= 0) {
-                map[6 + a] = cj + a;
-                if (f.friction) map[9 + a] = cj + 3 + a;
-            }
-        }
+        const std::array<int, 12> pc = particle_columns(f, c.i, c.j);
+        std::copy(pc.begin(), pc.end(), map);
         for (int J = 0; J < 6; ++J)
             map[12 + J] = m + J;
         for (int a = 0; a < 18; ++a)

@@ -7,6 +7,7 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <array>
 
 namespace granpack::rigidity {
 
@@ -66,6 +67,23 @@ ContactTangent contact_tangent(const Packing& p, const ContactState& c, bool fri
     return t;
 }
 
+std::array<int, 12> particle_columns(const Framework& f, int i, int j) {
+    std::array<int, 12> map;
+    map.fill(-1);
+    const int ci = f.first_column[i], cj = f.first_column[j];
+    for (int a = 0; a < 3; ++a) {
+        if (ci >= 0) {
+            map[a] = ci + a;
+            if (f.friction) map[3 + a] = ci + 3 + a;
+        }
+        if (cj >= 0) {
+            map[6 + a] = cj + a;
+            if (f.friction) map[9 + a] = cj + 3 + a;
+        }
+    }
+    return map;
+}
+
 SparseMatrix geometric_stiffness(const Packing& p, const Framework& f) {
     using Mat = Eigen::Matrix<double, 15, 15>;
     std::vector<Eigen::Triplet<double>> trip;
@@ -93,20 +111,10 @@ SparseMatrix geometric_stiffness(const Packing& p, const Framework& f) {
         const Mat K2 = -(Y * S);
         // Scatter the columns that exist in this framework.
         int map[15];
-        for (int a = 0; a < 15; ++a)
-            map[a] = -1;
-        const int ci = f.first_column[c.i], cj = f.first_column[c.j];
-        for (int a = 0; a < 3; ++a) {
-            if (ci >= 0) {
-                map[a] = ci + a;
-                if (f.friction) map[3 + a] = ci + 3 + a;
-            }
-            if (cj >= 0) {
-                map[6 + a] = cj + a;
-                if (f.friction) map[9 + a] = cj + 3 + a;
-            }
-            if (f.strains) map[12 + a] = f.strain_column(a);
-        }
+        const std::array<int, 12> pc = particle_columns(f, c.i, c.j);
+        std::copy(pc.begin(), pc.end(), map);
+        for (int a = 0; a < 3; ++a)
+            map[12 + a] = f.strains ? f.strain_column(a) : -1;
         for (int a = 0; a < 15; ++a)
             for (int b = 0; b < 15; ++b)
                 if (map[a] >= 0 && map[b] >= 0 && K2(a, b) != 0.0)

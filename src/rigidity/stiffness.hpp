@@ -6,6 +6,8 @@
 
 #include <Eigen/Core>
 
+#include <array>
+
 namespace granpack::rigidity {
 
 /// Contact stiffnesses, one per row of G: K_N = Et sqrt(R*) h^(1/2) on normal rows and
@@ -25,6 +27,12 @@ SparseMatrix constitutive_stiffness(const SparseMatrix& G, const Eigen::VectorXd
 /// tangent stiffness: -d(generalised contact force) = (K1 + K2) dq. The load stiffness of the
 /// external pressure (the P dOmega term on the strains) is not included.
 SparseMatrix geometric_stiffness(const Packing& p, const Framework& f);
+
+/// Columns of the 12 particle degrees of freedom of a contact between spheres i and j in the
+/// framework (translations of i, rotations of i, translations of j, rotations of j; -1 where
+/// the framework has no such column: a frozen sphere, rotations without friction): the scatter
+/// map of per-contact stiffness blocks.
+std::array<int, 12> particle_columns(const Framework& f, int i, int j);
 
 /// One contact's part of K2 before it meets the degrees of freedom: the derivatives, with
 /// respect to s = (dr_ij, dtheta_i, dtheta_j), of the force F exerted by i on j and of the

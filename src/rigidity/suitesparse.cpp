@@ -54,6 +54,21 @@ cholmod_sparse* to_cholmod(const SparseMatrix& A, int stype, cholmod_common* cc)
     return M;
 }
 
+/// The smallest and largest pivots of a factor (L_jj^2, or D_jj of a simplicial LDL^T, which
+/// may be negative): CHOLMOD picks supernodal LL^T or simplicial LDL^T by itself, and a
+/// simplicial view of a supernodal factor exposes the diagonal column by column.
+void read_pivots(cholmod_factor* L, cholmod_common* cc, CholeskyResult& out) {
+    if (L->is_super) cholmod_l_change_factor(CHOLMOD_REAL, 1, 0, 1, 1, L, cc);
+    const auto* Lp = static_cast<const SuiteSparse_long*>(L->p);
+    const auto* Lx = static_cast<const double*>(L->x);
+    out.min_pivot = std::numeric_limits<double>::infinity();
+    for (std::size_t j = 0; j < L->n; ++j) {
+        const double d = L->is_ll ? Lx[Lp[j]] * Lx[Lp[j]] : Lx[Lp[j]];
+        out.min_pivot = std::min(out.min_pivot, d);
+        out.max_pivot = std::max(out.max_pivot, d);
+    }
+}
+
 } // namespace
 
 RankResult sparse_rank(const SparseMatrix& A, double tolerance) {
@@ -109,17 +124,7 @@ CholeskyResult sparse_cholesky(const SparseMatrix& K) {
     if (!out.factorised) out.failed_column = static_cast<long>(L->minor);
     out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (out.factorised) {
-        // CHOLMOD picks supernodal LL^T or simplicial LDL^T by itself. The pivots are L_jj^2 or
-        // D_jj; a simplicial view of a supernodal factor exposes the diagonal column by column.
-        if (L->is_super) cholmod_l_change_factor(CHOLMOD_REAL, 1, 0, 1, 1, L, &c.cc);
-        const auto* Lp = static_cast<const SuiteSparse_long*>(L->p);
-        const auto* Lx = static_cast<const double*>(L->x);
-        out.min_pivot = std::numeric_limits<double>::infinity();
-        for (std::size_t j = 0; j < L->n; ++j) {
-            const double d = L->is_ll ? Lx[Lp[j]] * Lx[Lp[j]] : Lx[Lp[j]];
-            out.min_pivot = std::min(out.min_pivot, d);
-            out.max_pivot = std::max(out.max_pivot, d);
-        }
+        read_pivots(L, &c.cc, out);
         // A simplicial LDL^T goes on past negative pivots: the sign of D decides.
         out.factorised = out.min_pivot > 0.0;
     }
@@ -170,16 +175,7 @@ Eigen::MatrixXd cholesky_solve(const SparseMatrix& K, const Eigen::MatrixXd& B,
             out.factorised = false;
         }
         cholmod_l_free_dense(&Bd, &c.cc);
-        // Pivots, as sparse_cholesky reports them (a simplicial LDL^T may hold D < 0).
-        if (L->is_super) cholmod_l_change_factor(CHOLMOD_REAL, 1, 0, 1, 1, L, &c.cc);
-        const auto* Lp = static_cast<const SuiteSparse_long*>(L->p);
-        const auto* Lx = static_cast<const double*>(L->x);
-        out.min_pivot = std::numeric_limits<double>::infinity();
-        for (std::size_t j = 0; j < L->n; ++j) {
-            const double d = L->is_ll ? Lx[Lp[j]] * Lx[Lp[j]] : Lx[Lp[j]];
-            out.min_pivot = std::min(out.min_pivot, d);
-            out.max_pivot = std::max(out.max_pivot, d);
-        }
+        read_pivots(L, &c.cc, out); // as sparse_cholesky reports them
         if (!(out.min_pivot > 0.0)) {
             out.factorised = false;
             X.resize(0, 0);
