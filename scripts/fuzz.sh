@@ -35,7 +35,7 @@ for t in "${TARGETS[@]}"; do
   # fuzz/libhdf5_crashes/): packing_h5 runs in fork mode, which keeps fuzzing after a crash, and
   # every crashing input is then replayed alone and classified by where it crashed.
   mode=()
-  # (fork mode ignores timeouts and out-of-memory by default: not here, they are ours)
+  # (fork mode ignores timeouts and out-of-memory by default: not here; both are classified)
   [[ $t == packing_h5 ]] && mode=(-fork=1 -ignore_crashes=1 -ignore_timeouts=0 -ignore_ooms=0)
   rm -f "$art"/crash-* "$art"/timeout-* "$art"/oom-* # count this run's findings only
   ASAN_OPTIONS=detect_leaks=$leaks:allocator_may_return_null=0 \
@@ -45,13 +45,18 @@ for t in "${TARGETS[@]}"; do
   if ((${#mode[@]})); then
     execs=$(grep -E '^#[0-9]+:' "$log" | tail -1 | sed -E 's/^#([0-9]+):.*/\1/')
     ours=0 lib=0
-    for a in "$art"/crash-*; do
+    for a in "$art"/crash-* "$art"/oom-*; do
       [[ -e $a ]] || continue
+      # an out-of-memory input replays with a malloc limit, so that the allocation that
+      # crossed it is reported with its stack
       replay=$(ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-               build-fuzz/fuzz/fuzz_$t "$a" 2>&1 || true)
-      # the first frame that is neither the sanitizer's interceptor nor libc's own copy
-      first=$(grep -A12 -E 'ERROR: AddressSanitizer|runtime error' <<<"$replay" | grep -E '^ +#[0-9]+ ' |
-              grep -vE '__interceptor_|__asan|__sanitizer|sysdeps/|libc\.so' | head -1 || true)
+               build-fuzz/fuzz/fuzz_$t -rss_limit_mb=2048 -malloc_limit_mb=2048 "$a" 2>&1 || true)
+      # the first frame that is neither the sanitizer's or libFuzzer's own, nor an interceptor
+      # (memcpy, malloc, ... in the fuzz binary itself), nor libc's copy routines
+      first=$(grep -A24 -E 'ERROR: AddressSanitizer|runtime error|ERROR: libFuzzer: out-of-memory' <<<"$replay" |
+              grep -E '^ +#[0-9]+ ' |
+              grep -vE '__interceptor_|__asan|__sanitizer|fuzzer::|libFuzzer|sysdeps/|libc\.so|in (malloc|calloc|realloc|free|operator new|memcpy|memmove|memset) ' |
+              head -1 || true)
       if [[ $first == *libhdf5* ]]; then
         lib=$((lib + 1))
       else
@@ -60,8 +65,8 @@ for t in "${TARGETS[@]}"; do
         grep -m6 -E 'ERROR|#[0-9] ' <<<"$replay" || true
       fi
     done
-    stuck=$(find "$art" -name 'timeout-*' -o -name 'oom-*' | wc -l)
-    echo "fuzz_$t: ${execs:-?} executions in ${SECONDS_EACH} s (fork mode), crashing inputs: $lib inside libhdf5 (library defects, not failed), $ours elsewhere, $stuck hangs or out-of-memory (log $log)"
+    stuck=$(find "$art" -name 'timeout-*' | wc -l)
+    echo "fuzz_$t: ${execs:-?} executions in ${SECONDS_EACH} s (fork mode), crashing or out-of-memory inputs: $lib inside libhdf5 (library defects, not failed), $ours elsewhere; $stuck hangs (log $log)"
     rc=0
     ((ours == 0 && stuck == 0)) || rc=1
   else
