@@ -1,6 +1,7 @@
 #pragma once
 // Shared test fixtures: the lattices several test files build (one copy of each, so a fix or
 // a change of convention reaches every test). Header-only; each test links what it uses.
+#include "contact/hertz_mindlin.hpp"
 #include "contact/overlaps.hpp"
 #include "geometry/lattice.hpp"
 #include "geometry/packing.hpp"
@@ -45,6 +46,25 @@ inline Packing hcp_lattice(int nx, int ny, int nz) {
                     p.r.push_back(Vec3(x + e[0], (y + e[1]) * b, (z + e[2]) * c));
     p.R.assign(p.r.size(), 0.5);
     return p;
+}
+
+/// The contact law's force on stored contact c when its branch vector becomes d_new and the
+/// spheres turn by ti, tj over a unit time step, starting from the stored history (T, normal n,
+/// force N): the finite-difference reference the stiffness tests compare K1 + K2 with.
+inline contact::Force law_force(const contact::Law& law, const Packing& p, const ContactState& c,
+                                const Vec3& branch, const Vec3& n, const Vec3& d_new,
+                                const Vec3& ti, const Vec3& tj, bool friction) {
+    contact::History hist{friction ? c.T : Vec3::Zero(), n, 1e-300, c.N};
+    contact::PairState s{};
+    s.d = d_new;
+    s.vrel = d_new - branch;
+    s.omega_i = ti;
+    s.omega_j = tj;
+    s.Ri = p.R[c.i];
+    s.Rj = p.R[c.j];
+    s.meff = 1.0;
+    s.sqrt_Rstar = std::sqrt(contact::Law::reduced_radius(s.Ri, s.Rj));
+    return contact::evaluate(law, s, 1.0, hist);
 }
 
 } // namespace granpack::test

@@ -4,7 +4,9 @@
 #include "rigidity/networks.hpp"
 #include "rigidity/rigidity.hpp"
 
+#include "fixtures.hpp"
 #include <Eigen/Dense>
+
 #include <gtest/gtest.h>
 
 #include <random>
@@ -36,17 +38,8 @@ Eigen::VectorXd law_forces(const Packing& p, const Framework& f, const Eigen::Ve
         const Vec3 ti = f.friction ? get(col(c.i, 3)) : Vec3::Zero();
         const Vec3 tj = f.friction ? get(col(c.j, 3)) : Vec3::Zero();
         const Vec3 d_new = (Vec3::Ones() - eps).cwiseProduct(g.branch + uj - ui);
-        contact::History hist{f.friction ? c.T : Vec3::Zero(), g.n, 1e-300, c.N};
-        contact::PairState s{};
-        s.d = d_new;
-        s.vrel = d_new - g.branch;
-        s.omega_i = ti;
-        s.omega_j = tj;
-        s.Ri = p.R[c.i];
-        s.Rj = p.R[c.j];
-        s.meff = 1.0;
-        s.sqrt_Rstar = std::sqrt(contact::Law::reduced_radius(s.Ri, s.Rj));
-        const contact::Force F = contact::evaluate(law, s, 1.0, hist);
+        const contact::Force F =
+            test::law_force(law, p, c, g.branch, g.n, d_new, ti, tj, f.friction);
         for (int a = 0; a < 3; ++a) {
             if (col(c.i, 0) >= 0) out[col(c.i, a)] -= F.F[a];
             if (col(c.j, 0) >= 0) out[col(c.j, a)] += F.F[a];
