@@ -1,5 +1,7 @@
 #include "md/engine.hpp"
 
+#include "md/touching.hpp"
+
 #include <omp.h>
 
 #include <algorithm>
@@ -8,6 +10,8 @@
 #include <utility>
 
 namespace granpack::md {
+
+static_assert(sizeof(Vec3) == 3 * sizeof(double), "the vector pass reads positions as doubles");
 
 double time_step(const Packing& p, double factor) {
     if (p.size() == 0) throw std::invalid_argument("time_step: empty packing");
@@ -67,6 +71,10 @@ void Engine::after_build() {
     active_.resize(np);
     for (std::size_t k = 0; k < np; ++k)
         active_[k] = list_.hist[k].h != 0.0;
+    pair_row_.resize(np);
+    for (std::size_t i = 0; i + 1 < list_.start.size(); ++i)
+        std::fill(pair_row_.begin() + list_.start[i], pair_row_.begin() + list_.start[i + 1],
+                  static_cast<int>(i));
     if (opt_.threads > 1) {
         pair_F_.resize(np);
         pair_Qi_.resize(np);
@@ -76,9 +84,11 @@ void Engine::after_build() {
     for (std::size_t t = 0; t < touching_.size(); ++t) {
         const int kb = list_.start[bounds_[t]], ke = list_.start[bounds_[t + 1]];
         auto& b = touching_[t];
-        b.k.resize(ke - kb);
-        b.i.resize(ke - kb);
-        b.d.resize(ke - kb);
+        // + 8: the vector pass stores whole vectors.
+        for (auto* col : {&b.k, &b.i, &b.opened})
+            col->resize(ke - kb + 8);
+        for (auto* col : {&b.dx, &b.dy, &b.dz})
+            col->resize(ke - kb + 8);
         b.lanes.reserve(kChunk);
     }
 }
@@ -104,13 +114,36 @@ void Engine::find_touching(int i0, int i1, Touching& buf) {
     const int* start = list_.start.data();
     int* bk = buf.k.data();
     int* bi = buf.i.data();
-    Vec3* bd = buf.d.data();
+    double *bx = buf.dx.data(), *by = buf.dy.data(), *bz = buf.dz.data();
     unsigned char* active = active_.data();
     const bool store = opt_.threads > 1;
     // Pairs of two frozen spheres move nothing: they are not evaluated, and their histories
     // are kept as they were (their geometry cannot change).
     const char* fz = modes_.frozen.empty() ? nullptr : modes_.frozen.data();
     const bool allow_new = !modes_.no_new_contacts;
+#if defined(__x86_64__)
+    if (isa_ == contact::Isa::avx512 && fz == nullptr && !store) {
+        // 8 pairs per instruction, the same touching set and branch vectors (touching.hpp).
+        touching_detail::Input in{reinterpret_cast<const double*>(p_.r.data()),
+                                  R,
+                                  mono_ ? R[0] + R[0] : 0.0,
+                                  nbr,
+                                  pair_row_.data(),
+                                  active,
+                                  {L[0], L[1], L[2]},
+                                  {half[0], half[1], half[2]},
+                                  allow_new};
+        int n_opened = 0;
+        buf.count = touching_detail::run_avx512(in, start[i0], start[i1], bk, bi, bx, by, bz,
+                                                buf.opened.data(), &n_opened);
+        for (int u = 0; u < n_opened; ++u) { // rare: contacts that opened
+            const int k = buf.opened[u];
+            list_.hist[k] = contact::History{};
+            active[k] = 0;
+        }
+        return;
+    }
+#endif
     int m = 0;
     for (int i = i0; i < i1; ++i) {
         const Vec3 ri = r[i];
@@ -130,7 +163,9 @@ void Engine::find_touching(int i0, int i1, Touching& buf) {
             // Branch-free compaction: always write, advance only when touching.
             bk[m] = k;
             bi[m] = i;
-            bd[m] = d;
+            bx[m] = d[0];
+            by[m] = d[1];
+            bz[m] = d[2];
             const bool both_frozen = i_frozen && fz[j];
             m += touching & !both_frozen;
             if (!touching & (active[k] != 0)) { // a contact opened: rare
@@ -171,16 +206,19 @@ void Engine::contact_pass(Touching& buf) {
         const int nc = std::min(kChunk, count - c0);
         const int* ck = buf.k.data() + c0;
         const int* ci = buf.i.data() + c0;
-        const Vec3* cd = buf.d.data() + c0;
+        const double* cdx = buf.dx.data() + c0;
+        const double* cdy = buf.dy.data() + c0;
+        const double* cdz = buf.dz.data() + c0;
         // Gather the pair data into columns; relative velocity as in the scalar law's caller:
         // v_j - v_i + rate (.) d per component.
         for (int m = 0; m < nc; ++m) {
             const int i = ci[m], k = ck[m], j = nbr[k];
             const contact::History& hk = hist[k];
+            const Vec3 dm(cdx[m], cdy[m], cdz[m]);
             for (int a = 0; a < 3; ++a) {
                 const std::size_t o = a * s1 + m;
-                dx[o] = cd[m][a];
-                vx[o] = (v[j][a] - v[i][a]) + rate[a] * cd[m][a];
+                dx[o] = dm[a];
+                vx[o] = (v[j][a] - v[i][a]) + rate[a] * dm[a];
                 wix[o] = w[i][a];
                 wjx[o] = w[j][a];
                 Tx[o] = hk.T[a];
@@ -229,7 +267,7 @@ void Engine::contact_pass(Touching& buf) {
                 pair_Qi_[k] = Qi;
                 pair_Qj_[k] = Qj;
             }
-            W.noalias() += F * cd[m].transpose();
+            W.noalias() += F * Vec3(cdx[m], cdy[m], cdz[m]).transpose();
         }
     }
     if (count > 0) virial_blocks_[block] = W;

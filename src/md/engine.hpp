@@ -95,8 +95,9 @@ class Engine {
     /// Separate from the contact pass because touching-or-not is a coin toss in a dense
     /// packing: a branch there mispredicts about every other pair.
     struct Touching {
-        std::vector<int> k, i; ///< pair index and its row
-        std::vector<Vec3> d;   ///< branch vector r_j - r_i (nearest image)
+        std::vector<int> k, i;          ///< pair index and its row
+        std::vector<double> dx, dy, dz; ///< branch vector r_j - r_i (nearest image)
+        std::vector<int> opened;        ///< pairs whose contact opened (vector pass)
         /// Columns for the lane kernel, one chunk of kChunk contacts at a time: the chunk's
         /// columns (33 doubles a contact) stay in the first-level caches between the gather,
         /// the kernel and the write-back, where one batch of all ~8000 contacts (2 MB) would
@@ -131,6 +132,7 @@ class Engine {
     // uninterrupted one whatever the list's build times or the number of threads.
     std::vector<Vec3> pair_F_, pair_Qi_, pair_Qj_; ///< per listed pair (threads > 1)
     std::vector<unsigned char> active_;            ///< per listed pair: history h != 0
+    std::vector<int> pair_row_;                    ///< per listed pair: its i
     std::vector<Touching> touching_;               ///< per thread
     std::vector<int> bounds_;                      ///< per-thread ranges of i, block aligned
     /// The virial is summed per block of kVirialBlock rows (in pair order), then the blocks
