@@ -122,8 +122,14 @@ void Engine::find_touching(int i0, int i1, Touching& buf) {
     const char* fz = modes_.frozen.empty() ? nullptr : modes_.frozen.data();
     const bool allow_new = !modes_.no_new_contacts;
 #if defined(__x86_64__)
-    if (isa_ == contact::Isa::avx512 && fz == nullptr && !store) {
+    if (isa_ == contact::Isa::avx512 && fz == nullptr) {
         // 8 pairs per instruction, the same touching set and branch vectors (touching.hpp).
+        if (store) { // pairs that do not touch add +0 in the gather
+            const int kb = start[i0], ke = start[i1];
+            std::fill(pair_F_.begin() + kb, pair_F_.begin() + ke, Vec3::Zero());
+            std::fill(pair_Qi_.begin() + kb, pair_Qi_.begin() + ke, Vec3::Zero());
+            std::fill(pair_Qj_.begin() + kb, pair_Qj_.begin() + ke, Vec3::Zero());
+        }
         touching_detail::Input in{reinterpret_cast<const double*>(p_.r.data()),
                                   R,
                                   mono_ ? R[0] + R[0] : 0.0,
@@ -293,49 +299,36 @@ void Engine::gather(int s0, int s1) {
 }
 
 void Engine::compute_forces() {
-    const int n = static_cast<int>(p_.size());
-    const int nt = std::max(1, opt_.threads);
+    // One thread; step_threads() runs the same passes inside its parallel region.
     for (auto& b : virial_blocks_)
         b.setZero();
-    if (nt == 1) {
-        std::fill(force_.begin(), force_.end(), Vec3::Zero());
-        std::fill(torque_.begin(), torque_.end(), Vec3::Zero());
-        find_touching(0, n, touching_[0]);
-        contact_pass<true>(touching_[0]);
-    } else {
-#pragma omp parallel num_threads(nt)
-        {
-            const int t = omp_get_thread_num();
-            find_touching(bounds_[t], bounds_[t + 1], touching_[t]);
-            contact_pass<false>(touching_[t]);
-#pragma omp barrier
-            // No barrier of its own: the end of the region is the one that follows.
-#pragma omp for schedule(static) nowait
-            for (int c = 0; c < nt; ++c)
-                gather(n * c / nt, n * (c + 1) / nt);
-        }
-    }
+    std::fill(force_.begin(), force_.end(), Vec3::Zero());
+    std::fill(torque_.begin(), torque_.end(), Vec3::Zero());
+    find_touching(0, static_cast<int>(p_.size()), touching_[0]);
+    contact_pass<true>(touching_[0]);
     virial_.setZero();
     for (const auto& b : virial_blocks_)
         virial_ += b;
 }
 
-void Engine::step() {
-    const std::size_t n = p_.size();
-    Cell& cell = p_.cell;
-    const std::vector<char>& frozen = modes_.frozen;
-    const std::vector<Vec3>& external_force = modes_.external_force;
-    const bool has_frozen = !frozen.empty();
-    const bool has_external = !external_force.empty();
-
-    // Drift: s += dt s', L += dt L'. In physical storage r = L s and v = L s'.
+Vec3 Engine::drift_cell() {
+    // L += dt L'; the spheres' positions and velocities scale with the cell (drift()).
     Vec3 ratio(1.0, 1.0, 1.0);
     if (opt_.stress_control) {
+        Cell& cell = p_.cell;
         const Vec3 Lnew = cell.L + dt_ * cell.Ldot;
         ratio = Lnew.cwiseQuotient(cell.L);
         cell.L = Lnew;
     }
-    for (std::size_t i = 0; i < n; ++i) {
+    return ratio;
+}
+
+void Engine::drift(int i0, int i1, const Vec3& ratio) {
+    // s += dt s'. In physical storage r = L s and v = L s'.
+    const Cell& cell = p_.cell;
+    const std::vector<char>& frozen = modes_.frozen;
+    const bool has_frozen = !frozen.empty();
+    for (int i = i0; i < i1; ++i) {
         if (has_frozen && frozen[i]) {
             p_.r[i] = ratio.cwiseProduct(p_.r[i]);
             continue;
@@ -350,20 +343,23 @@ void Engine::step() {
         p_.r[i] = ri;
         p_.v[i] = ratio.cwiseProduct(p_.v[i]);
     }
-    if (list_.needs_rebuild(cell, p_.r)) {
-        list_.build(cell, p_.r, p_.R, opt_.skin);
-        after_build();
-    }
-    compute_forces();
+}
 
-    // Kick; the kinetic stress uses the mean of the two half-step velocities (time t).
-    Eigen::Matrix3d mvv = Eigen::Matrix3d::Zero();
-    for (std::size_t i = 0; i < n; ++i) {
+template <bool PerSphere>
+void Engine::kick(int i0, int i1, Eigen::Matrix3d& mvv) {
+    // The kinetic stress uses the mean of the two half-step velocities (time t). PerSphere:
+    // each sphere's m v v^T is stored, for a sum in sphere order after the threads.
+    const std::vector<char>& frozen = modes_.frozen;
+    const std::vector<Vec3>& external_force = modes_.external_force;
+    const bool has_frozen = !frozen.empty();
+    const bool has_external = !external_force.empty();
+    for (int i = i0; i < i1; ++i) {
         const double m = p_.mass(i);
         const Vec3 vold = p_.v[i];
         if (has_frozen && frozen[i]) {
             p_.v[i].setZero();
             p_.omega[i].setZero();
+            if constexpr (PerSphere) mvv_sphere_[i].setZero();
             continue;
         }
         Vec3 F = force_[i];
@@ -371,8 +367,15 @@ void Engine::step() {
         p_.v[i] += dt_over_m_[i] * F;
         p_.omega[i] += dt_over_I_[i] * torque_[i];
         const Vec3 vmid = 0.5 * (vold + p_.v[i]);
-        mvv.noalias() += m * vmid * vmid.transpose();
+        if constexpr (PerSphere)
+            mvv_sphere_[i].noalias() = m * vmid * vmid.transpose();
+        else
+            mvv.noalias() += m * vmid * vmid.transpose();
     }
+}
+
+void Engine::finish_step(const Eigen::Matrix3d& mvv) {
+    Cell& cell = p_.cell;
     const double volume = cell.volume();
     stress_ = contact::make_stress(mvv, virial_, volume);
     if (opt_.stress_control) {
@@ -389,6 +392,66 @@ void Engine::step() {
     }
     p_.time += dt_;
     ++p_.steps;
+}
+
+void Engine::step() {
+    if (opt_.threads > 1) {
+        step_threads();
+        return;
+    }
+    const int n = static_cast<int>(p_.size());
+    const Vec3 ratio = drift_cell();
+    drift(0, n, ratio);
+    if (list_.needs_rebuild(p_.cell, p_.r)) {
+        list_.build(p_.cell, p_.r, p_.R, opt_.skin);
+        after_build();
+    }
+    compute_forces();
+    Eigen::Matrix3d mvv = Eigen::Matrix3d::Zero();
+    kick<false>(0, n, mvv);
+    finish_step(mvv);
+}
+
+void Engine::step_threads() {
+    // One parallel region per step. Each thread drifts, tests and kicks the spheres of its own
+    // rows (bounds_), so a sphere's data stay in one core's caches; the pair pass stores each
+    // pair's force at its list index and each sphere gathers its sum in the single-thread
+    // order; m v v^T is stored per sphere and summed in sphere order. Every floating-point
+    // operation is the one of step(), in the same order: the same bits for any thread count.
+    const int n = static_cast<int>(p_.size());
+    const int nt = opt_.threads;
+    const Vec3 ratio = drift_cell();
+    for (auto& b : virial_blocks_)
+        b.setZero();
+    mvv_sphere_.resize(n);
+    over_.assign(nt, 0);
+#pragma omp parallel num_threads(nt)
+    {
+        const int t = omp_get_thread_num();
+        drift(bounds_[t], bounds_[t + 1], ratio);
+        over_[t] = list_.needs_rebuild(p_.cell, p_.r, bounds_[t], bounds_[t + 1]);
+#pragma omp barrier
+#pragma omp single
+        {
+            if (std::any_of(over_.begin(), over_.end(), [](char c) { return c != 0; })) {
+                list_.build(p_.cell, p_.r, p_.R, opt_.skin);
+                after_build();
+            }
+        } // implicit barrier: bounds_ may have changed
+        find_touching(bounds_[t], bounds_[t + 1], touching_[t]);
+        contact_pass<false>(touching_[t]);
+#pragma omp barrier
+        Eigen::Matrix3d unused;
+        gather(bounds_[t], bounds_[t + 1]);
+        kick<true>(bounds_[t], bounds_[t + 1], unused);
+    }
+    virial_.setZero();
+    for (const auto& b : virial_blocks_)
+        virial_ += b;
+    Eigen::Matrix3d mvv = Eigen::Matrix3d::Zero();
+    for (int i = 0; i < n; ++i)
+        mvv += mvv_sphere_[i];
+    finish_step(mvv);
 }
 
 void Engine::sync_contacts() {

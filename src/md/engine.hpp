@@ -88,6 +88,13 @@ class Engine {
 
   private:
     void compute_forces();
+    /// The parts of a step, shared by step() and step_threads() (threads > 1).
+    Vec3 drift_cell();
+    void drift(int i0, int i1, const Vec3& ratio);
+    template <bool PerSphere>
+    void kick(int i0, int i1, Eigen::Matrix3d& mvv);
+    void finish_step(const Eigen::Matrix3d& mvv);
+    void step_threads();
     void partition();
     void after_build();
     /// Pass 1 over the listed pairs of rows [i0, i1): nearest image and distance only;
@@ -133,6 +140,8 @@ class Engine {
     std::vector<Vec3> pair_F_, pair_Qi_, pair_Qj_; ///< per listed pair (threads > 1)
     std::vector<unsigned char> active_;            ///< per listed pair: history h != 0
     std::vector<int> pair_row_;                    ///< per listed pair: its i
+    std::vector<Eigen::Matrix3d> mvv_sphere_;      ///< per sphere: m v v^T (threads > 1)
+    std::vector<char> over_;                       ///< per thread: its spheres need a rebuild
     std::vector<Touching> touching_;               ///< per thread
     std::vector<int> bounds_;                      ///< per-thread ranges of i, block aligned
     /// The virial is summed per block of kVirialBlock rows (in pair order), then the blocks

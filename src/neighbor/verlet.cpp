@@ -80,7 +80,8 @@ void VerletList::seed_history(const std::vector<ContactState>& contacts) {
     }
 }
 
-bool VerletList::needs_rebuild(const Cell& cell, const std::vector<Vec3>& r) const {
+bool VerletList::needs_rebuild(const Cell& cell, const std::vector<Vec3>& r, std::size_t i0,
+                               std::size_t i1) const {
     if (s0_.size() != r.size()) return true;
     double lambda_min = 1.0;
     for (int a = 0; a < 3; ++a)
@@ -93,9 +94,8 @@ bool VerletList::needs_rebuild(const Cell& cell, const std::vector<Vec3>& r) con
     if (allowed <= 0.0) return true;
     const double allowed2 = allowed * allowed;
     const Vec3 L = cell.L, invL = L.cwiseInverse();
-    const std::size_t n = r.size();
     bool over = false;
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = i0; i < i1; ++i) {
         Vec3 ds = r[i].cwiseProduct(invL) - s0_[i];
         // Nearest image of a scaled difference in (-1, 1], written as compares: nearbyint
         // is a libm call without SSE4.1.

@@ -25,7 +25,13 @@ class VerletList {
     /// True when some pair not listed could now be in contact: the largest scaled
     /// displacement since the build, measured in the current cell, and the cell's own
     /// shrinkage, could have eaten the skin. MODEL.md: rebuilds include the cell's deformation.
-    bool needs_rebuild(const Cell& cell, const std::vector<Vec3>& r) const;
+    bool needs_rebuild(const Cell& cell, const std::vector<Vec3>& r) const {
+        return needs_rebuild(cell, r, 0, r.size());
+    }
+    /// The same test on spheres [i0, i1) only (threads test their own spheres; the list needs
+    /// a rebuild when any range does).
+    bool needs_rebuild(const Cell& cell, const std::vector<Vec3>& r, std::size_t i0,
+                       std::size_t i1) const;
 
     std::size_t pairs() const { return nbr.size(); }
     int builds() const { return builds_; }
