@@ -13,6 +13,16 @@ namespace granpack::md {
 
 static_assert(sizeof(Vec3) == 3 * sizeof(double), "the vector pass reads positions as doubles");
 
+namespace {
+/// Contacts per chunk of the contact pass: the chunk's columns (33 doubles a contact) stay in
+/// the first-level caches between the gather, the kernel and the write-back, where one batch
+/// of all ~8000 contacts (2 MB) would stream through memory three times.
+#ifndef GRANPACK_CHUNK
+#define GRANPACK_CHUNK 32
+#endif
+constexpr int kChunk = GRANPACK_CHUNK;
+} // namespace
+
 double time_step(const Packing& p, double factor) {
     if (p.size() == 0) throw std::invalid_argument("time_step: empty packing");
     double mmin = p.mass(0), rmax = p.R[0];

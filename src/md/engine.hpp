@@ -105,14 +105,10 @@ class Engine {
         std::vector<int> k, i;          ///< pair index and its row
         std::vector<double> dx, dy, dz; ///< branch vector r_j - r_i (nearest image)
         std::vector<int> opened;        ///< pairs whose contact opened (vector pass)
-        /// Columns for the lane kernel, one chunk of kChunk contacts at a time: the chunk's
-        /// columns (33 doubles a contact) stay in the first-level caches between the gather,
-        /// the kernel and the write-back, where one batch of all ~8000 contacts (2 MB) would
-        /// stream through memory three times.
+        /// Columns for the lane kernel, one chunk of contacts at a time (kChunk, engine.cpp).
         contact::Lanes lanes;
         int count = 0;
     };
-    static constexpr int kChunk = 128;
     void find_touching(int i0, int i1, Touching& buf);
     /// Pass 2: the contact law on the touching pairs, in three loops: gather the pair data into
     /// columns, the lane kernel (contact/lanes.hpp: 4 or 8 contacts per instruction, the same
