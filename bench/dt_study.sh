@@ -7,12 +7,18 @@
 #   environment: STATES ("A D"), FACTORS ("0.1 0.15 0.2 0.3"), SEEDS ("1 2 3"), N (1372),
 #   NICE (19). --table: run nothing, print the table of what OUTDIR holds.
 # Order: every A run first (shorter), then D with seeds 1-2 for all factors, then the remaining
-# seeds. Resumable: a run whose OUTDIR/<state>_f<factor>_s<seed>.time exists is skipped; one that
-# was interrupted resumes from granpack's checkpoint (its .time then says resumed=1 and the
+# seeds. Resumable: a run whose OUTDIR/<state>_f<factor>_s<seed>.time (done) or .failed (prepare
+# exited non-zero, e.g. the run blew up; or written by hand for a run stopped or not run: the reason
+# is the file's content) exists is skipped; one
+# that was interrupted resumes from granpack's checkpoint (its .time then says resumed=1 and the
 # wall/CPU time cover the last attempt only). Two instances may run at once on the same OUTDIR:
 # each run is claimed with a lock directory (a lock whose process is gone is taken over).
 # Prints one row per run and, per (state, factor), mean +- standard error over the seeds
-# (standard error = sample std (k - 1) / sqrt(k)).
+# (standard error = sample std (k - 1) / sqrt(k)), then the comparison with the reference factor
+# (REF, 0.1): a factor gives "the same" state when every quantity Q (Phi, z*, x0, x2, Z(2), M1,
+# M2) has |mean_f - mean_ref| <= SE_ref (the issue's rule: within one standard error of the
+# reference result) and every run of it met the equilibrium criteria; also printed, as a
+# less strict check, d / sqrt(SE_f^2 + SE_ref^2) for each Q.
 set -euo pipefail
 gp="${1:?usage: dt_study.sh GRANPACK_BINARY OUTDIR [--table]}"
 out="${2:?usage: dt_study.sh GRANPACK_BINARY OUTDIR [--table]}"
@@ -57,8 +63,9 @@ if [[ "$mode" != --table ]]; then
     for r in "${runs[@]}"; do
         read -r s f seed <<<"$r"
         stem="$out/${s}_f${f}_s${seed}"
-        [[ -e "$stem.time" ]] && continue
+        [[ -e "$stem.time" || -e "$stem.failed" ]] && continue
         claim "$stem.lock" || continue
+        [[ -e "$stem.time" || -e "$stem.failed" ]] && { rm -rf "$stem.lock"; continue; }
         resumed=0
         [[ -e "$stem.h5.checkpoint.h5" || -e "$stem.checkpoint.h5" ]] && resumed=1
         echo "$(date -u +%H:%M:%S) start $s dt_factor $f seed $seed (load $(cut -d' ' -f1 /proc/loadavg))" >&2
@@ -73,16 +80,18 @@ if [[ "$mode" != --table ]]; then
             mv "$stem.time.tmp" "$stem.time"
             echo "$(date -u +%H:%M:%S) done  $s dt_factor $f seed $seed: $(cat "$stem.time")" >&2
         else
-            echo "$(date -u +%H:%M:%S) FAILED $s dt_factor $f seed $seed: see $stem.log" >&2
+            grep -m1 '^granpack:' "$stem.log" >"$stem.failed" || echo "prepare failed, see $stem.log" >"$stem.failed"
+            echo "$(date -u +%H:%M:%S) FAILED $s dt_factor $f seed $seed: $(cat "$stem.failed")" >&2
         fi
         rm -rf "$stem.lock"
     done
 fi
 
 # The table: python3 (standard library only) over the .json and .time files.
-python3 - "$out" "$states" "$factors" "$seeds" <<'EOF'
+python3 - "$out" "$states" "$factors" "$seeds" "${REF:-0.1}" <<'EOF'
 import json, math, os, sys
 out, states, factors, seeds = sys.argv[1], sys.argv[2].split(), sys.argv[3].split(), sys.argv[4].split()
+ref = sys.argv[5]
 def get(j, path):
     for k in path.split("."):
         j = j[k]
@@ -102,11 +111,15 @@ for s in states:
     for f in factors:
         for seed in seeds:
             stem = os.path.join(out, f"{s}_f{f}_s{seed}")
+            if os.path.exists(stem + ".failed"):
+                print(f"| {s} | {f} | {seed} | not completed: " + open(stem + ".failed").read().strip()[:200] + " |")
+                continue
             if not (os.path.exists(stem + ".json") and os.path.exists(stem + ".time")):
                 continue
             j = json.load(open(stem + ".json"))
             t = dict(kv.split("=") for kv in open(stem + ".time").read().split())
             v = {q[0]: get(j, q[1]) for q in Q}
+            v["all_met"] = bool(j["equilibrium"]["all_met"])
             v["steps"], v["wall_s"], v["cpu_s"] = float(t["steps"] or "nan"), float(t["wall"]), float(t["cpu"])
             rows.setdefault((s, f), []).append(v)
             print(f"| {s} | {f} | {seed} | " + " | ".join(q[2].format(v[q[0]]) for q in Q)
@@ -126,4 +139,36 @@ for (s, f), vs in rows.items():
         m, se = mse([v[name] for v in vs])
         cells.append(fmt.format(m) + " ± " + fmt.format(se))
     print(f"| {s} | {f} | {len(vs)} | " + " | ".join(cells) + " |")
+print()
+print(f"against dt_factor {ref}: d = mean_f - mean_ref per quantity, [d/SE_ref ; d/sqrt(SE_f^2 + SE_ref^2)]")
+stat = Q[:7]
+print("| state | dt_factor | k | " + " | ".join(q[0] for q in stat) + " | all met | same (rule) |")
+print("|" + "---|" * (len(stat) + 5))
+for s in states:
+    if (s, ref) not in rows or len(rows[(s, ref)]) < 2:
+        continue
+    r0 = rows[(s, ref)]
+    for f in factors:
+        if f == ref:
+            continue
+        failed = [sd for sd in seeds if os.path.exists(os.path.join(out, f"{s}_f{f}_s{sd}.failed"))]
+        if failed:
+            print(f"| {s} | {f} | - | not completed (seeds {' '.join(failed)}) |" + " |" * (len(stat) - 1) + " - | no |")
+            continue
+        if (s, f) not in rows or len(rows[(s, f)]) < 2:
+            continue
+        vs = rows[(s, f)]
+        cells, same = [], all(v["all_met"] for v in vs)
+        for name, path, fmt in stat:
+            m0, se0 = mse([v[name] for v in r0])
+            m1, se1 = mse([v[name] for v in vs])
+            d = m1 - m0
+            within = abs(d) <= se0
+            same = same and within
+            a = d / se0 if se0 > 0 else (0.0 if d == 0 else float("inf"))
+            c = math.hypot(se0, se1)
+            b = d / c if c > 0 else (0.0 if d == 0 else float("inf"))
+            cells.append(f"{'' if within else '**'}{a:+.1f}{'' if within else '**'} ; {b:+.1f}")
+        print(f"| {s} | {f} | {len(vs)} | " + " | ".join(cells)
+              + f" | {all(v['all_met'] for v in vs)} | {'yes' if same else 'no'} |")
 EOF
