@@ -28,7 +28,6 @@ factors="${FACTORS:-0.1 0.15 0.2 0.3}"
 seeds="${SEEDS:-1 2 3}"
 n="${N:-1372}"
 nice_level="${NICE:-19}"
-here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 [[ -x "$gp" ]] || { echo "dt_study.sh: granpack binary '$gp' not found or not executable" >&2; exit 2; }
 [[ -x /usr/bin/time ]] || { echo "dt_study.sh: /usr/bin/time not found (Debian package time)" >&2; exit 2; }
 mkdir -p "$out"
