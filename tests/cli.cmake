@@ -5,6 +5,10 @@ set_tests_properties(paper_small_preset PROPERTIES TIMEOUT 900)
 add_test(NAME paper_sizes
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/paper_sizes.sh $<TARGET_FILE:granpack>)
 set_tests_properties(paper_sizes PROPERTIES TIMEOUT 600)
+# granpack paper --mechanics: the cycle of A at n = 108 and its report.
+add_test(NAME paper_mechanics
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/paper_mechanics.sh $<TARGET_FILE:granpack>)
+set_tests_properties(paper_mechanics PROPERTIES TIMEOUT 300)
 # `granpack paper` over 3 MPI ranks (only when CMake found MPI).
 if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
   add_test(NAME paper_mpi

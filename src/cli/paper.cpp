@@ -9,7 +9,11 @@
 #include "study/report.hpp"
 #include "study/study.hpp"
 
+#include "protocol/recipe.hpp"
+
 #include <fmt/core.h>
+
+#include <algorithm>
 
 namespace granpack::cli {
 
@@ -19,6 +23,7 @@ struct PaperArgs {
     study::StudyOptions study;
     bool rigidity = true;
     bool report = true;
+    bool mechanics = false;
 } args;
 
 CLI::App* cmd = nullptr;
@@ -51,12 +56,47 @@ void add_paper(CLI::App& app) {
         ->delimiter(',');
     cmd->add_flag("!--no-rigidity", args.rigidity, "skip the rigidity analysis");
     cmd->add_flag("!--no-report", args.report, "write results.json only");
+    cmd->add_flag("--mechanics", args.mechanics,
+                  "also the pressure cycle of every state that has one (cycle_A, cycle_C, "
+                  "cycle_D: 10 kPa -> 10 MPa -> 10 kPa) on that state's samples, and its "
+                  "mechanics in the report (DIR/mechanics.json, DIR/mech_*.png)");
     cmd->add_flag("--existing-only", args.study.existing_only,
                   "prepare nothing: analyze and report the samples already in DIR");
 }
 
+namespace {
+
+/// --mechanics: the states plus the shipped pressure cycle (recipe cycle_<STATE>) of each state
+/// that has one. The cycles start from the study's samples of their source state.
+std::vector<std::string> with_cycles(const std::vector<std::string>& states) {
+    const std::vector<std::string> shipped = protocol::builtin_recipe_names();
+    auto has = [](const std::vector<std::string>& v, const std::string& s) {
+        return std::find(v.begin(), v.end(), s) != v.end();
+    };
+    std::vector<std::string> out = states;
+    bool any = false;
+    for (const auto& s : states) {
+        const std::string cycle = "cycle_" + s;
+        if (s.rfind("cycle_", 0) == 0) any = true;
+        if (!has(shipped, cycle)) continue;
+        any = true;
+        if (!has(out, cycle)) out.push_back(cycle);
+    }
+    if (!any) {
+        std::string cycles;
+        for (const auto& r : shipped)
+            if (r.rfind("cycle_", 0) == 0) cycles += (cycles.empty() ? "" : ", ") + r;
+        throw UsageError(
+            "--mechanics: no state of --states has a pressure cycle (shipped: " + cycles + ")");
+    }
+    return out;
+}
+
+} // namespace
+
 std::optional<int> run_paper() {
     if (!cmd || !cmd->parsed()) return std::nullopt;
+    if (args.mechanics) args.study.states = with_cycles(args.study.states);
     // Only `granpack paper` initialises MPI, for the whole command (report included).
     const study::MpiRanks ranks;
     // How one sample is made and analysed: the same as `granpack prepare` (resuming from its
@@ -90,7 +130,9 @@ std::optional<int> run_paper() {
     fmt::print("paper: wrote {}\n", study::write_results(*done));
     if (args.report) {
         study::write_report(args.study.out);
-        fmt::print("paper: wrote {}/report.md\n", args.study.out);
+        if (args.mechanics) study::write_mechanics_report(args.study.out);
+        fmt::print("paper: wrote {}/report.md{}\n", args.study.out,
+                   args.mechanics ? " (with the mechanics: mechanics.json, mech_*.png)" : "");
     }
     return 0;
 }

@@ -16,5 +16,6 @@ set_source_files_properties(shipped_files.cpp PROPERTIES
                             COMPILE_DEFINITIONS GRANPACK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # An installed binary finds them in PREFIX/share/granpack (plot.py is installed with the
 # Python module, src/python/CMakeLists.txt).
-install(FILES ${CMAKE_SOURCE_DIR}/scripts/paper_report.py ${CMAKE_SOURCE_DIR}/data/paper_targets.json
+install(FILES ${CMAKE_SOURCE_DIR}/scripts/paper_report.py ${CMAKE_SOURCE_DIR}/scripts/mechanics_report.py
+              ${CMAKE_SOURCE_DIR}/data/paper_targets.json
         DESTINATION share/granpack)

@@ -138,10 +138,9 @@ std::string write_results(const StudyResults& study) {
     return path;
 }
 
-void write_report(const std::string& dir) {
-    const std::vector<std::string> argv{io::python_interpreter(),
-                                        io::shipped_file("scripts/paper_report.py").string(), dir,
-                                        io::shipped_file("data/paper_targets.json").string()};
+namespace {
+
+void run_script(const std::vector<std::string>& argv) {
     const int rc = io::run_program(argv);
     if (rc != 0) {
         std::string cmdline;
@@ -150,6 +149,18 @@ void write_report(const std::string& dir) {
         throw std::runtime_error("paper: the report script failed (exit " + std::to_string(rc) +
                                  "): " + cmdline);
     }
+}
+
+} // namespace
+
+void write_report(const std::string& dir) {
+    run_script({io::python_interpreter(), io::shipped_file("scripts/paper_report.py").string(), dir,
+                io::shipped_file("data/paper_targets.json").string()});
+}
+
+void write_mechanics_report(const std::string& dir) {
+    run_script(
+        {io::python_interpreter(), io::shipped_file("scripts/mechanics_report.py").string(), dir});
 }
 
 } // namespace granpack::study

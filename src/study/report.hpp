@@ -28,4 +28,10 @@ std::string write_results(const StudyResults& study);
 /// std::runtime_error when the script fails.
 void write_report(const std::string& dir);
 
+/// The mechanics of the study's pressure paths (`paper --mechanics`): the shipped
+/// scripts/mechanics_report.py run on DIR writes DIR/mechanics.json and DIR/mech_*.png and
+/// appends its section to DIR/report.md (so it runs after write_report). Throws
+/// std::runtime_error when the script fails.
+void write_mechanics_report(const std::string& dir);
+
 } // namespace granpack::study
