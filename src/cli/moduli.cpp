@@ -88,6 +88,10 @@ void add_moduli(CLI::App& app) {
     cmd->add_option("--max-time", a.check.max_time, "--check-md: MD time per relaxation, tau")
         ->check(CLI::PositiveNumber)
         ->capture_default_str();
+    cmd->add_flag("--keep-rattlers", a.check.keep_rattlers,
+                  "--check-md: relax the rattlers too (default: the backbone alone, as the "
+                  "tensor; kept, a rattler moving free of contacts is undamped and can stall "
+                  "the kinetic criterion)");
     cmd->add_option("--threads", a.check.threads, "--check-md: OpenMP threads")
         ->check(CLI::PositiveNumber)
         ->capture_default_str();
@@ -117,7 +121,11 @@ std::optional<int> run_moduli() {
     }
     protocol::ModuliCheck check;
     if (a.check_md) {
-        check = protocol::check_moduli_md(p, m, a.check);
+        protocol::ModuliCheckOptions co = a.check;
+        co.progress = [](const std::string& line) {
+            fmt::print(stderr, "moduli --check-md: {}\n", line);
+        };
+        check = protocol::check_moduli_md(p, m, co);
         j.update(protocol::to_json(check, a.check));
     }
     if (a.json) {

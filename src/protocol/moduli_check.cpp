@@ -3,6 +3,7 @@
 // finite-strain check of the elastic moduli). It may call every layer below it.
 #include "protocol/moduli_check.hpp"
 
+#include "analysis/backbone.hpp"
 #include "analysis/forces.hpp"
 #include "contact/hertz_mindlin.hpp"
 #include "contact/stress.hpp"
@@ -10,10 +11,12 @@
 #include "md/equilibrium.hpp"
 #include "protocol/recipe.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 #include <utility>
 
@@ -42,8 +45,45 @@ struct Relaxed {
 /// Strain the cell by eps (diagonal, compression positive), affinely, loading the tangential
 /// springs with the affine relative displacement (the MD law loads them from velocities, and
 /// an imposed jump has none), then relax at fixed cell.
+/// The progress line of a relaxation: each criterion against its threshold, and the kinetic
+/// energy per particle split between backbone spheres and rattlers, translation and spin, with
+/// the sphere that holds the most.
+std::string progress_line(const Packing& p, const md::EquilibriumReport& r,
+                          const std::vector<char>& rattler, const std::string& what, double time) {
+    double kb_t = 0.0, kb_r = 0.0, kr_t = 0.0, kr_r = 0.0, kmax = -1.0;
+    std::size_t imax = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const double t = 0.5 * p.mass(i) * p.v[i].squaredNorm();
+        const double w = 0.5 * p.inertia(i) * p.omega[i].squaredNorm();
+        (rattler[i] ? kr_t : kb_t) += t;
+        (rattler[i] ? kr_r : kb_r) += w;
+        if (t + w > kmax) {
+            kmax = t + w;
+            imax = i;
+        }
+    }
+    int touching = 0;
+    for (const auto& c : p.contacts)
+        if (c.h > 0.0 &&
+            (static_cast<std::size_t>(c.i) == imax || static_cast<std::size_t>(c.j) == imax))
+            ++touching;
+    const double n = static_cast<double>(std::max<std::size_t>(p.size(), 1));
+    std::ostringstream m;
+    m << what << " t=" << time;
+    for (const auto& c : r.criteria)
+        if (std::isfinite(c.threshold))
+            m << " " << c.name << "=" << c.value << (c.met() ? "<" : ">=") << c.threshold;
+    m << " | KE/n backbone: transl " << kb_t / n << " spin " << kb_r / n << "; rattlers: transl "
+      << kr_t / n << " spin " << kr_r / n << " | largest: sphere " << imax << " ("
+      << (rattler[imax] ? "rattler" : "backbone") << ", " << touching << " contacts, "
+      << (0.5 * p.inertia(imax) * p.omega[imax].squaredNorm() > 0.5 * kmax ? "spin" : "transl")
+      << ")";
+    return m.str();
+}
+
 Relaxed strain_and_relax(const Packing& p0, const Vec3& eps, const ModuliCheckOptions& o,
-                         double force_tolerance, double kinetic_tolerance) {
+                         double force_tolerance, double kinetic_tolerance,
+                         const std::vector<char>& rattler, const std::string& what) {
     Packing p = p0;
     p.cell.Ldot.setZero();
     for (auto& v : p.v)
@@ -79,6 +119,7 @@ Relaxed strain_and_relax(const Packing& p0, const Vec3& eps, const ModuliCheckOp
     thr.kinetic = kinetic_tolerance;
     const auto max_steps = static_cast<long>(std::ceil(o.max_time / engine.dt()));
     const int interval = std::max(1, o.check_interval);
+    const long every = std::max<long>(interval, o.progress_every);
     Relaxed out;
     while (out.steps < max_steps) {
         engine.run(interval);
@@ -86,11 +127,19 @@ Relaxed strain_and_relax(const Packing& p0, const Vec3& eps, const ModuliCheckOp
         engine.sync_contacts();
         for (const auto& c : p.contacts)
             if (analysis::at_coulomb_limit(c, p.material.mu)) out.sliding.insert({c.i, c.j});
-        if (md::check_equilibrium(p, thr).all_met()) {
+        const md::EquilibriumReport r = md::check_equilibrium(p, thr);
+        if (o.progress && out.steps % every < interval)
+            o.progress(
+                progress_line(p, r, rattler, what, static_cast<double>(out.steps) * engine.dt()));
+        if (r.all_met()) {
             out.converged = true;
             break;
         }
     }
+    if (o.progress)
+        o.progress(progress_line(p, md::check_equilibrium(p, thr), rattler,
+                                 what + (out.converged ? " converged" : " NOT converged"),
+                                 static_cast<double>(out.steps) * engine.dt()));
     engine.sync_contacts();
     out.sigma = voigt_stress(contact::stress(p).contact);
     for (const auto& c : p.contacts)
@@ -103,25 +152,69 @@ double relative(const Vec6& a, const Vec6& ref) {
     return n > 0.0 ? (a - ref).norm() / n : 0.0;
 }
 
+/// The packing without its rattlers and their contacts (treatment III, MODEL.md section 7).
+Packing without_rattlers(const Packing& p, const std::vector<char>& rattler) {
+    Packing q = p;
+    q.r.clear();
+    q.v.clear();
+    q.omega.clear();
+    q.R.clear();
+    q.contacts.clear();
+    std::vector<int> index(p.size(), -1);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        if (rattler[i]) continue;
+        index[i] = static_cast<int>(q.r.size());
+        q.r.push_back(p.r[i]);
+        q.v.push_back(p.v[i]);
+        q.omega.push_back(p.omega[i]);
+        q.R.push_back(p.R[i]);
+    }
+    for (const auto& c : p.contacts) {
+        const int i = index[static_cast<std::size_t>(c.i)],
+                  j = index[static_cast<std::size_t>(c.j)];
+        if (i < 0 || j < 0) continue;
+        ContactState k = c;
+        k.i = i;
+        k.j = j;
+        q.contacts.push_back(k);
+    }
+    return q;
+}
+
 } // namespace
 
-ModuliCheck check_moduli_md(const Packing& p, const rigidity::Moduli& m,
+ModuliCheck check_moduli_md(const Packing& given, const rigidity::Moduli& m,
                             const ModuliCheckOptions& o) {
     if (!m.solved) throw std::invalid_argument("moduli check: the static tensor was not solved");
     if (!(o.strain >= 0.0 && o.strain < 1e-2))
         throw std::invalid_argument("moduli check: strain must lie in [0, 1e-2)");
     const auto t0 = std::chrono::steady_clock::now();
     ModuliCheck out;
-    std::set<Pair> start, start_sliding;
     int force_carrying = 0;
-    for (const auto& c : p.contacts)
+    for (const auto& c : given.contacts)
         if (c.N > 0.0) {
             out.mean_deflection += c.h;
             ++force_carrying;
+        }
+    if (force_carrying > 0) out.mean_deflection /= force_carrying;
+    // The tensor is the backbone's: rattlers carry no part of the stress increments. Relaxed
+    // with the backbone, a rattler that the strain jump kicks off its weak contacts flies on in
+    // its cage without any contact, so without any damping (MODEL.md section 2: the only
+    // dissipation is the contacts' normal viscosity and sliding), and its kinetic energy
+    // stays above the check's criterion (D at n = 1372: ~3e-16 against 9e-17 P a^3 per sphere,
+    // from one rattler with no contact, while forces and moments were met). The check relaxes
+    // the backbone alone (treatment III), the system the tensor describes.
+    std::vector<char> rattler = analysis::find_backbone(given).rattler;
+    out.rattlers_removed =
+        o.keep_rattlers ? 0 : static_cast<int>(std::count(rattler.begin(), rattler.end(), 1));
+    const Packing p = o.keep_rattlers ? given : without_rattlers(given, rattler);
+    if (!o.keep_rattlers) rattler.assign(p.size(), 0);
+    std::set<Pair> start, start_sliding;
+    for (const auto& c : p.contacts)
+        if (c.N > 0.0) {
             start.insert({c.i, c.j});
             if (analysis::at_coulomb_limit(c, p.material.mu)) start_sliding.insert({c.i, c.j});
         }
-    if (force_carrying > 0) out.mean_deflection /= force_carrying;
     const double c_strain = p.material.frictionless() ? 0.02 : 0.002;
     out.strain = o.strain > 0.0 ? o.strain : std::min(1e-6, c_strain * out.mean_deflection);
     out.force_tolerance =
@@ -150,10 +243,10 @@ ModuliCheck check_moduli_md(const Packing& p, const rigidity::Moduli& m,
         c.name = s.name;
         c.pattern = s.S;
         c.modulus = s.modulus;
-        const Relaxed plus =
-            strain_and_relax(p, e * s.S, o, out.force_tolerance, out.kinetic_tolerance);
-        const Relaxed minus =
-            strain_and_relax(p, -e * s.S, o, out.force_tolerance, out.kinetic_tolerance);
+        const Relaxed plus = strain_and_relax(p, e * s.S, o, out.force_tolerance,
+                                              out.kinetic_tolerance, rattler, c.name + " +e");
+        const Relaxed minus = strain_and_relax(p, -e * s.S, o, out.force_tolerance,
+                                               out.kinetic_tolerance, rattler, c.name + " -e");
         c.dsigma_md = (plus.sigma - minus.sigma) / (2.0 * e);
         Vec6 e6 = Vec6::Zero();
         e6.head<3>() = s.S;
@@ -215,6 +308,7 @@ nlohmann::json to_json(const ModuliCheck& c, const ModuliCheckOptions& o) {
              {{"strain", c.strain},
               {"strain_requested", o.strain},
               {"mean_deflection", c.mean_deflection},
+              {"rattlers_removed", c.rattlers_removed},
               {"force_tolerance", c.force_tolerance},
               {"kinetic_tolerance", c.kinetic_tolerance},
               {"max_time", o.max_time},

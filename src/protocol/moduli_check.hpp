@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -17,8 +18,9 @@ namespace granpack::protocol {
 /// the periodic cell is given a small diagonal strain +e S and -e S (S the pattern of the case:
 /// isotropic (1,1,1), axial (1,0,0), deviatoric (1,-1,0)), the spheres move affinely with it and
 /// the tangential springs take up the affine relative displacement, then fixed-cell MD relaxes
-/// the packing until the net force and moment on every sphere are below `force_tolerance` and
-/// the kinetic energy below `kinetic_tolerance`. The central difference (sigma(+) - sigma(-)) / 2
+/// the backbone (the rattlers and their contacts left out, as in the tensor) until the net
+/// force and moment on every sphere are below `force_tolerance` and the kinetic energy below
+/// `kinetic_tolerance`. The central difference (sigma(+) - sigma(-)) / 2
 /// of the elastic contact stress is compared with C (e S).
 /// The strain must be small against the contact deflections, or the increments are not linear:
 /// a contact whose deflection h is below e a opens, and the tangential increment K_T e a, of
@@ -34,6 +36,15 @@ struct ModuliCheckOptions {
     int check_interval = 50;        ///< steps between checks
     double dt_factor = 0.1;         ///< as md::Options
     int threads = 1;
+    /// Relax the whole packing, rattlers included (the check as first landed; for diagnosis:
+    /// a kicked rattler with no contact moves on undamped and keeps the kinetic energy above
+    /// its criterion). Default: the backbone alone, the system the static tensor describes.
+    bool keep_rattlers = false;
+    /// Called about every `progress_every` MD steps of a relaxation with a line naming the case,
+    /// the sign, the MD time and each criterion against its threshold, and where the largest
+    /// kinetic energy sits (a backbone sphere or a rattler, translation or spin). Null: silent.
+    std::function<void(const std::string&)> progress;
+    long progress_every = 20000;
 };
 
 struct ModuliCheckCase {
@@ -60,6 +71,7 @@ struct ModuliCheck {
     double force_tolerance = 0.0;
     double kinetic_tolerance = 0.0;
     double mean_deflection = 0.0; ///< <h> over force-carrying contacts, a
+    int rattlers_removed = 0;     ///< spheres left out of the relaxations (0 with keep_rattlers)
     std::vector<ModuliCheckCase> cases;
     double max_rel_diff = 0.0; ///< over cases, against the tensor used (K1 + K2 when solved)
     double max_modulus_rel_diff = 0.0;
