@@ -4,6 +4,7 @@
 #include "fixtures.hpp"
 #include "geometry/cell.hpp"
 #include "geometry/pair_search.hpp"
+#include "geometry/size_distribution.hpp"
 #include "geometry/steinhardt.hpp"
 
 #include <gtest/gtest.h>
@@ -176,4 +177,79 @@ TEST(Steinhardt, GlobalOrderOfLatticesAndTheOneRoutine) {
     const std::vector<Pair> one{{0, 1, Vec3(0.3, -0.4, 1.2), Vec3(0.3, -0.4, 1.2).norm()}};
     for (int l = 0; l <= 12; l += 2)
         EXPECT_NEAR(global_bond_order(one, l), 1.0, 1e-12) << l;
+}
+
+// Size distributions (MODEL.md section 1): the unit is the number-mean diameter, so every
+// kind draws diameters of mean 1 exactly; the moments follow the kind; the seed reproduces.
+TEST(SizeDistribution, MeanOneAndTheMomentsOfEachKind) {
+    auto mean_sd = [](const std::vector<double>& x) {
+        double m = 0.0, s = 0.0;
+        for (double v : x)
+            m += v;
+        m /= double(x.size());
+        for (double v : x)
+            s += (v - m) * (v - m);
+        return std::pair{m, std::sqrt(s / double(x.size()))};
+    };
+    SizeDistribution d;
+    EXPECT_EQ(draw_diameters(d, 7, 1), std::vector<double>(7, 1.0));
+    d.kind = "bidisperse";
+    d.ratio = 1.4;
+    d.fraction = 0.5;
+    const auto b = draw_diameters(d, 1000, 1);
+    EXPECT_NEAR(mean_sd(b).first, 1.0, 1e-15);
+    EXPECT_EQ(std::count(b.begin(), b.end(), b.front()), 500);
+    EXPECT_NEAR(b.front(), 1.0 / 1.2, 1e-15);
+    EXPECT_NEAR(b.back() / b.front(), 1.4, 1e-14);
+    for (const char* kind : {"uniform", "gaussian", "lognormal"}) {
+        d.kind = kind;
+        d.width = 0.2;
+        const auto x = draw_diameters(d, 40000, 5);
+        const auto [m, s] = mean_sd(x);
+        EXPECT_NEAR(m, 1.0, 1e-14) << kind;
+        // Standard error of s/m at n = 4e4 is ~ 0.2/sqrt(2 n) = 7e-4; Gaussian truncation at
+        // 3 sigma lowers s by 1.4 %.
+        EXPECT_NEAR(s, kind == std::string("gaussian") ? 0.2 * 0.9866 : 0.2, 4e-3) << kind;
+        EXPECT_EQ(draw_diameters(d, 100, 9), draw_diameters(d, 100, 9)) << kind;
+        EXPECT_NE(draw_diameters(d, 100, 9), draw_diameters(d, 100, 10)) << kind;
+    }
+    d.kind = "file";
+    d.diameters = {2.0, 4.0};
+    EXPECT_EQ(draw_diameters(d, 2, 1), (std::vector<double>{2.0 / 3.0, 4.0 / 3.0}));
+    const auto f = draw_diameters(d, 1000, 1);
+    EXPECT_NEAR(mean_sd(f).first, 1.0, 1e-14);
+    EXPECT_NEAR(*std::max_element(f.begin(), f.end()) / *std::min_element(f.begin(), f.end()), 2.0,
+                1e-14);
+}
+
+TEST(SizeDistribution, ProblemsNameTheField) {
+    SizeDistribution d;
+    d.kind = "bimodal";
+    EXPECT_EQ(size_distribution_problem(d).rfind("kind: 'bimodal' is not one of", 0), 0u);
+    d.kind = "uniform";
+    d.width = 0.6;
+    EXPECT_EQ(size_distribution_problem(d), "width: 0.6 is outside [0, 0.5] for uniform");
+    d.kind = "bidisperse";
+    d.ratio = 0.5;
+    EXPECT_EQ(size_distribution_problem(d), "ratio: 0.5 is outside [1, 10]");
+    d.kind = "file";
+    EXPECT_EQ(size_distribution_problem(d), "diameters: the file lists no diameter");
+    EXPECT_THROW(draw_diameters(d, 3, 1), std::invalid_argument);
+}
+
+TEST(SizeDistribution, RandomGasHasNoOverlapAndThePhi) {
+    SizeDistribution d;
+    d.kind = "lognormal";
+    d.width = 0.3;
+    const auto x = draw_diameters(d, 777, 2);
+    const Packing p = random_gas(x, 0.25, 1.0, 2);
+    EXPECT_NEAR(p.phi(), 0.25, 1e-12);
+    ASSERT_EQ(p.size(), 777u);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        EXPECT_DOUBLE_EQ(2.0 * p.R[i], x[i]);
+        for (std::size_t j = i + 1; j < p.size(); ++j)
+            EXPECT_GE(p.cell.branch(p.r[i], p.r[j]).norm(), p.R[i] + p.R[j]) << i << " " << j;
+    }
+    // Random sequential addition of equal spheres stops near 0.38: 0.6 is refused.
+    EXPECT_THROW(random_gas(std::vector<double>(200, 1.0), 0.6, 1.0, 1), std::invalid_argument);
 }

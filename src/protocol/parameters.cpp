@@ -1,5 +1,6 @@
 #include "protocol/parameters.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -34,6 +35,15 @@ Check Check::parse(Type type, const std::string& spec) {
     Check c;
     c.type = type;
     if (spec.empty()) return c;
+    if (type == Type::string) {
+        std::string rest = spec;
+        for (auto bar = rest.find('|');; bar = rest.find('|')) {
+            c.choices.push_back(trim(rest.substr(0, bar)));
+            if (bar == std::string::npos) break;
+            rest = rest.substr(bar + 1);
+        }
+        return c;
+    }
     std::string iv = spec;
     if (const auto o = spec.find(" or "); o != std::string::npos) {
         c.also = bound(trim(spec.substr(o + 4)));
@@ -59,7 +69,12 @@ bool Check::accepts(double x) const {
 }
 
 std::string Check::text() const {
-    if (type == Type::string) return "";
+    if (type == Type::string) {
+        std::string t;
+        for (const auto& c : choices)
+            t += (t.empty() ? "" : ", ") + c;
+        return t;
+    }
     std::string t =
         std::string(lo_open ? "(" : "[") + fmt(lo) + ", " + fmt(hi) + (hi_open ? ")" : "]");
     if (also) t += " or " + fmt(*also);
@@ -99,6 +114,14 @@ double Check::number(const nlohmann::json& v, const std::string& where) const {
     return x;
 }
 
+std::string Check::choice(const nlohmann::json& v, const std::string& where) const {
+    if (!v.is_string()) throw RecipeError(where + ": expected a string, got " + v.dump());
+    const std::string x = v.get<std::string>();
+    if (!choices.empty() && std::find(choices.begin(), choices.end(), x) == choices.end())
+        throw RecipeError(where + ": '" + x + "' is not one of " + text());
+    return x;
+}
+
 void ParameterDef::set(RecipeParams& p, const nlohmann::json& v, const std::string& where) const {
     struct Visit {
         const ParameterDef& d;
@@ -110,10 +133,7 @@ void ParameterDef::set(RecipeParams& p, const nlohmann::json& v, const std::stri
             d.check.number(v, where);
             *x = v.get<std::uint64_t>();
         }
-        void operator()(std::string* x) const {
-            if (!v.is_string()) throw RecipeError(where + ": expected a string, got " + v.dump());
-            *x = v.get<std::string>();
-        }
+        void operator()(std::string* x) const { *x = d.check.choice(v, where); }
     };
     std::visit(Visit{*this, v, where}, slot(p));
 }
@@ -137,6 +157,13 @@ void ParameterDef::copy(const RecipeParams& from, RecipeParams& to) const {
             *dst = *std::get<T*>(slot(const_cast<RecipeParams&>(from)));
         },
         slot(to));
+}
+
+bool ParameterDef::written(const RecipeParams& p) const {
+    if (json == JsonForm::omitted) return false;
+    if (json != JsonForm::nondefault) return true;
+    static const RecipeParams defaults;
+    return get(p) != get(defaults);
 }
 
 const std::vector<ParameterDef>& parameter_table() {
@@ -205,7 +232,7 @@ md::EquilibriumThresholds RecipeParams::thresholds() const {
 nlohmann::json RecipeParams::to_json() const {
     nlohmann::json j = nlohmann::json::object();
     for (const auto& d : parameter_table()) {
-        if (d.json == JsonForm::omitted) continue;
+        if (!d.written(*this)) continue;
         j[d.name] = d.json == JsonForm::kappa ? nlohmann::json(kappa_value()) : d.get(*this);
     }
     return j;
@@ -214,7 +241,7 @@ nlohmann::json RecipeParams::to_json() const {
 std::vector<NamedValue> RecipeParams::to_values() const {
     std::vector<NamedValue> v;
     for (const auto& d : parameter_table()) {
-        if (d.json == JsonForm::omitted) continue;
+        if (!d.written(*this)) continue;
         if (d.json == JsonForm::kappa) {
             v.push_back({d.name, kappa_value()});
             continue;
@@ -241,6 +268,28 @@ void RecipeParams::update(const nlohmann::json& j, const std::string& where) {
     }
     // The stiffness follows the pressure (glass) unless it is given with it.
     if (j.contains("P_kPa") && !j.contains("kappa")) kappa = 0.0;
+    // The size distribution as a whole: each field was checked against its own range above.
+    const std::string bad = size_distribution_problem(size_distribution());
+    if (!bad.empty()) {
+        const auto colon = bad.find(':');
+        const std::string f = bad.substr(0, colon);
+        const std::string field = f == "kind" ? "size_dist" : "size_" + f;
+        throw RecipeError(where + ": field '" + field + "'" + bad.substr(colon));
+    }
+    if (size_dist == "file" && size_file.empty())
+        throw RecipeError(where + ": field 'size_file': missing (size_dist = file needs a file "
+                                  "of diameters)");
+}
+
+SizeDistribution RecipeParams::size_distribution() const {
+    SizeDistribution d;
+    d.kind = size_dist;
+    d.ratio = size_ratio;
+    d.fraction = size_fraction;
+    d.width = size_width;
+    // The file's diameters are read when they are drawn; a placeholder passes the check here.
+    if (size_dist == "file") d.diameters = {1.0};
+    return d;
 }
 
 nlohmann::json to_json(const ProvenanceValue& v) {

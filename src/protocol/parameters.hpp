@@ -6,6 +6,7 @@
 // parsing, validation, the command-line options, the Python keywords, docs/PARAMETERS.md) is
 // derived from that table.
 #include "geometry/packing.hpp"
+#include "geometry/size_distribution.hpp"
 #include "md/equilibrium.hpp"
 
 #include <nlohmann/json.hpp>
@@ -27,16 +28,19 @@ struct RecipeError : std::runtime_error {
 };
 
 /// The values a parameter or a stage field accepts: an interval of reals or integers (a
-/// closed end at inf accepts inf itself), optionally one value besides, or any string.
+/// closed end at inf accepts inf itself), optionally one value besides, any string, or one of
+/// a list of strings ("mono | bidisperse").
 struct Check {
     enum class Type { real, integer, string };
     Type type = Type::real;
     double lo = -std::numeric_limits<double>::infinity();
     double hi = std::numeric_limits<double>::infinity();
     bool lo_open = true, hi_open = true;
-    std::optional<double> also; ///< accepted besides the interval (I_max = -1: no cap)
+    std::optional<double> also;       ///< accepted besides the interval (I_max = -1: no cap)
+    std::vector<std::string> choices; ///< strings: the accepted ones (empty: any)
 
-    /// Parse "(0, 0.3]", "[0, inf]", "(0, inf] or -1"; "" is any string.
+    /// Parse "(0, 0.3]", "[0, inf]", "(0, inf] or -1"; for strings "" is any string and
+    /// "a | b | c" one of those.
     static Check parse(Type type, const std::string& spec);
     bool accepts(double x) const;
     bool accepts_inf() const { return type == Type::real && std::isinf(hi) && !hi_open; }
@@ -44,6 +48,8 @@ struct Check {
     std::string text() const;
     /// "real", "real or inf", "integer", "string".
     std::string type_name() const;
+    /// A string value checked against the choices; throws RecipeError "<where>: <reason>".
+    std::string choice(const nlohmann::json& v, const std::string& where) const;
     /// A JSON value (number; for reals also "inf") checked against this; throws RecipeError
     /// "<where>: <reason>".
     double number(const nlohmann::json& v, const std::string& where) const;
@@ -51,8 +57,9 @@ struct Check {
 
 /// Which stages may override a run parameter for themselves.
 enum class Scope { none, material, loading };
-/// What RecipeParams::to_json writes for a parameter.
-enum class JsonForm { stored, omitted, kappa };
+/// What RecipeParams::to_json writes for a parameter (nondefault: the value only when it
+/// differs from the default, so that files made before the parameter existed compare equal).
+enum class JsonForm { stored, omitted, kappa, nondefault };
 
 struct RecipeParams;
 
@@ -76,6 +83,8 @@ struct ParameterDef {
     nlohmann::json get(const RecipeParams& p) const;
     /// Copy this member from one RecipeParams to another.
     void copy(const RecipeParams& from, RecipeParams& to) const;
+    /// Whether to_json and to_values write this member of p.
+    bool written(const RecipeParams& p) const;
 };
 
 /// The run-wide inputs of a preparation (a recipe's [parameters] table plus command-line or
@@ -89,6 +98,9 @@ struct RecipeParams {
     /// kappa, or the glass value at P_kPa when kappa is 0.
     double kappa_value() const;
     md::EquilibriumThresholds thresholds() const;
+    /// The size distribution of the run (size_dist, size_ratio, size_fraction, size_width;
+    /// the diameters of size_file are read by the stage that draws them).
+    SizeDistribution size_distribution() const;
     /// Every stored parameter (docs/PARAMETERS.md), the same keys and values as the
     /// checkpoints of earlier versions hold.
     nlohmann::json to_json() const;
@@ -96,7 +108,9 @@ struct RecipeParams {
     std::vector<NamedValue> to_values() const;
     /// Set the fields of j (checked against the table); absent ones keep their values,
     /// unknown keys are an error. Giving P_kPa without kappa resets kappa to 0 (from the
-    /// new pressure): the one place that rule lives. `where` starts every error message.
+    /// new pressure): the one place that rule lives. The size distribution is checked as a
+    /// whole (a width beyond its kind's range, size_dist = file without size_file), naming
+    /// the field. `where` starts every error message.
     void update(const nlohmann::json& j, const std::string& where);
 };
 
