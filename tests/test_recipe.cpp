@@ -390,3 +390,88 @@ TEST(Provenance, ReadsFormat1AndRemakesItBitForBit) {
         EXPECT_EQ(p.contacts[k].T[0], old.contacts[k].T[0]);
     }
 }
+
+// Size distributions as run parameters: each field range-checked and named; the distribution
+// checked as a whole; the monodisperse default writes no size key (files of earlier versions
+// compare equal), the bidisperse recipe writes them.
+TEST(Parameters, SizeDistributionIsCheckedAndNamed) {
+    auto bad = [](nlohmann::json j) {
+        protocol::RecipeParams p;
+        try {
+            p.update(j, "here");
+        } catch (const protocol::RecipeError& e) {
+            return std::string(e.what());
+        }
+        return std::string();
+    };
+    EXPECT_EQ(bad({{"size_dist", "bimodal"}}),
+              "here: field 'size_dist': 'bimodal' is not one of mono, bidisperse, uniform, "
+              "gaussian, lognormal, file");
+    EXPECT_EQ(bad({{"size_ratio", 0.9}}), "here: field 'size_ratio': 0.9 is outside [1, 10]");
+    EXPECT_EQ(bad({{"size_fraction", 1.5}}), "here: field 'size_fraction': 1.5 is outside [0, 1]");
+    EXPECT_EQ(bad({{"size_dist", "gaussian"}, {"size_width", 0.4}}),
+              "here: field 'size_width': 0.4 is outside [0, 0.3] for gaussian");
+    EXPECT_EQ(bad({{"size_dist", "file"}}).rfind("here: field 'size_file': missing", 0), 0u);
+    EXPECT_EQ(bad({{"size_dist", "lognormal"}, {"size_width", 0.4}}), "");
+    const nlohmann::json mono = protocol::load_recipe("A").params().to_json();
+    EXPECT_FALSE(mono.contains("size_dist"));
+    const protocol::RecipeParams bi = protocol::load_recipe("bidisperse").params();
+    EXPECT_EQ(bi.size_dist, "bidisperse");
+    EXPECT_EQ(bi.size_ratio, 1.4);
+    EXPECT_EQ(bi.size_fraction, 0.5);
+    const nlohmann::json j = bi.to_json();
+    EXPECT_EQ(j["size_dist"], "bidisperse");
+    EXPECT_EQ(protocol::to_json(bi.to_values()), j);
+}
+
+// Any n for the recipes that start from a random gas; the fcc ones say they need 4 k^3 and
+// name the recipes that take any n.
+TEST(Recipe, SphereCountOfFccAndGasStarts) {
+    protocol::RecipeParams q;
+    q.n = 1000;
+    EXPECT_TRUE(protocol::needs_fcc_start(protocol::load_recipe("A")));
+    EXPECT_TRUE(protocol::needs_fcc_start(protocol::load_recipe("C"))); // through its source A
+    EXPECT_FALSE(protocol::needs_fcc_start(protocol::load_recipe("bidisperse")));
+    EXPECT_NO_THROW(protocol::check_sphere_count(protocol::load_recipe("bidisperse"), q));
+    try {
+        protocol::check_sphere_count(protocol::load_recipe("A"), q);
+        ADD_FAILURE() << "n = 1000 accepted for A";
+    } catch (const protocol::RecipeError& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find("field 'n': recipe A starts from the fcc lattice"), std::string::npos);
+        EXPECT_NE(m.find("not 1000"), std::string::npos);
+        EXPECT_NE(m.find("bidisperse"), std::string::npos) << m;
+    }
+    q.n = 500;
+    EXPECT_NO_THROW(protocol::check_sphere_count(protocol::load_recipe("A"), q));
+    // random_gas may start a recipe.
+    EXPECT_EQ(error_of("name = \"x\"\n[[stage]]\nkind = \"random_gas\"\n"), "");
+}
+
+// The random_gas stage: any n, the run's distribution (mean diameter 1), the growth to phi.
+TEST(Stages, RandomGasMakesAnyNOfTheDistribution) {
+    const protocol::Recipe r = protocol::parse_recipe(
+        "name = \"g\"\n[parameters]\nn = 123\nsize_dist = \"bidisperse\"\nsize_ratio = 1.4\n"
+        "[[stage]]\nkind = \"random_gas\"\nphi = 0.4\ncollisions = 5\n",
+        "g.toml");
+    Packing p;
+    protocol::run_recipe(r, r.params(), p, {});
+    ASSERT_EQ(p.size(), 123u);
+    EXPECT_NEAR(p.phi(), 0.4, 1e-9);
+    double mean = 0.0;
+    for (double R : p.R)
+        mean += 2.0 * R / 123.0;
+    EXPECT_NEAR(mean, 1.0, 1e-12);
+    EXPECT_NEAR(p.max_radius() / *std::min_element(p.R.begin(), p.R.end()), 1.4, 1e-12);
+    const protocol::Recipe lat =
+        protocol::parse_recipe("name = \"l\"\n[parameters]\nn = 500\nsize_dist = \"bidisperse\"\n"
+                               "[[stage]]\nkind = \"lattice\"\n",
+                               "l.toml");
+    Packing q;
+    try {
+        protocol::run_recipe(lat, lat.params(), q, {});
+        ADD_FAILURE() << "a bidisperse lattice";
+    } catch (const protocol::RecipeError& e) {
+        EXPECT_NE(std::string(e.what()).find("field 'size_dist'"), std::string::npos);
+    }
+}

@@ -155,8 +155,8 @@ int run_prepare() {
         throw UsageError(e.what());
     }
     try {
-        fcc_cells_for(params.n);
-    } catch (const std::invalid_argument& e) {
+        protocol::check_sphere_count(recipe, params);
+    } catch (const protocol::RecipeError& e) {
         throw UsageError(std::string("--n: ") + e.what());
     }
     if (!a.from.empty() && recipe.source.empty())

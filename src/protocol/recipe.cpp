@@ -152,11 +152,36 @@ Recipe parse_recipe(const std::string& text, const std::string& origin) {
     }
     if (r.name.empty()) throw RecipeError(origin + ": field 'name': missing");
     if (r.stages.empty()) throw RecipeError(origin + ": no [[stage]]");
-    const bool starts_from_lattice = r.stages.front().kind == "lattice";
-    if (r.source.empty() && !starts_from_lattice)
+    const std::string& first = r.stages.front().kind;
+    if (r.source.empty() && first != "lattice" && first != "random_gas")
         throw RecipeError(origin + ":" + std::to_string(r.stages.front().line) +
-                          ": the first stage must be 'lattice' unless the recipe has a source");
+                          ": the first stage must be 'lattice' or 'random_gas' unless the recipe "
+                          "has a source");
     return r;
+}
+
+bool needs_fcc_start(const Recipe& recipe) {
+    const Recipe* r = &recipe;
+    Recipe source;
+    // A chain of sources ends at a recipe without one (a cycle would be refused by prepare).
+    for (int depth = 0; !r->source.empty() && depth < 32; ++depth) {
+        source = load_recipe(r->source);
+        r = &source;
+    }
+    return !r->stages.empty() && r->stages.front().kind == "lattice";
+}
+
+void check_sphere_count(const Recipe& recipe, const RecipeParams& params) {
+    if (!needs_fcc_start(recipe)) return;
+    const int k = static_cast<int>(std::lround(std::cbrt(params.n / 4.0)));
+    if (k >= 1 && 4 * k * k * k == params.n) return;
+    std::string any;
+    for (const auto& name : builtin_recipe_names())
+        if (!needs_fcc_start(load_recipe(name))) any += " " + name;
+    throw RecipeError(
+        "field 'n': recipe " + recipe.name + " starts from the fcc lattice (stage " +
+        "'lattice'), so n must be 4 k^3 (500, 1372, 4000, ...), not " + std::to_string(params.n) +
+        "; the shipped recipes that take any n:" + (any.empty() ? std::string(" none") : any));
 }
 
 Recipe load_recipe(const std::string& name_or_path) {

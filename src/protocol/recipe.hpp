@@ -41,6 +41,12 @@ struct Recipe {
 std::vector<std::string> builtin_recipe_names();
 /// A shipped recipe by name, or a TOML file by path; throws RecipeError.
 Recipe load_recipe(const std::string& name_or_path);
+/// Whether the recipe, or the recipe its chain of sources starts from, begins with the fcc
+/// `lattice` stage (n = 4 k^3, equal spheres) rather than `random_gas` (any n, any sizes).
+bool needs_fcc_start(const Recipe& recipe);
+/// Throws RecipeError naming the field n, the recipe and the shipped recipes that take any n
+/// when the recipe needs the fcc start and params.n is not 4 k^3.
+void check_sphere_count(const Recipe& recipe, const RecipeParams& params);
 /// Parse and validate recipe text; `origin` names it in errors.
 Recipe parse_recipe(const std::string& toml_text, const std::string& origin);
 

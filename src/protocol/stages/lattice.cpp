@@ -8,7 +8,16 @@ namespace {
 
 std::vector<NamedValue> apply(const StageContext& c, Packing& p) {
     const RecipeParams& run = c.run;
-    const int k = fcc_cells_for(run.n);
+    if (run.size_dist != "mono")
+        throw RecipeError("lattice: field 'size_dist': the fcc start is of equal spheres, not " +
+                          run.size_dist + " (start with the stage 'random_gas')");
+    int k = 0;
+    try {
+        k = fcc_cells_for(run.n);
+    } catch (const std::invalid_argument& e) {
+        throw RecipeError(std::string("lattice: field 'n': ") + e.what() +
+                          " (the stage 'random_gas' takes any n)");
+    }
     const double phi = c.field("phi");
     const double kT = c.field("kT");
     // A new packing: the run's parameters stay, the stage records start over.
