@@ -3,6 +3,7 @@
 #include "edmd/event_driven.hpp"
 #include "edmd/stages.hpp"
 #include "geometry/lattice.hpp"
+#include "geometry/size_distribution.hpp"
 #include "geometry/steinhardt.hpp"
 
 #include <gtest/gtest.h>
@@ -308,4 +309,59 @@ TEST(Stages, ExpandAndHandOver) {
     expand(q, 2.0);
     EXPECT_NEAR((q.cell.L - 2.0 * L).norm(), 0.0, 1e-12);
     EXPECT_NEAR((q.r[5] - 2.0 * r5).norm(), 0.0, 1e-12);
+}
+
+TEST(TwoSpheres, ObliqueUnequalRadiiAndMasses) {
+    // R1 = 0.3 (m1 = 8 R^3 = 0.216) moving at v along x hits R2 = 0.7 (m2 = 2.744) at rest with
+    // impact parameter b = 0.6 (contact distance s = 1): at contact n = (sqrt(s^2 - b^2), b)/s
+    // = (0.8, 0.6, 0), reached after (3 - 0.8)/v. The impulse J = 2 m1 m2/(m1 + m2) v.n along n
+    // conserves momentum and energy; the contact point lies at R1 from the first centre along n.
+    const double v = 1.3, R1 = 0.3, R2 = 0.7;
+    Packing p = two_spheres({2, 5, 5}, {v, 0, 0}, R1, {5, 5.6, 5}, {0, 0, 0}, R2);
+    const double m1 = 8 * R1 * R1 * R1, m2 = 8 * R2 * R2 * R2;
+    const Vec3 P0 = momentum(p);
+    const double K0 = kinetic(p);
+    EventDriven sim(p);
+    sim.advance(kInf, 1);
+    EXPECT_EQ(sim.stats().collisions, 1u);
+    EXPECT_NEAR(sim.time(), (3.0 - 0.8) / v, 1e-14);
+    sim.write_to(p);
+    const Vec3 n(0.8, 0.6, 0.0);
+    const Vec3 d = p.cell.branch(p.r[0], p.r[1]);
+    EXPECT_NEAR((d - (R1 + R2) * n).norm(), 0.0, 1e-13) << "centres at contact along n";
+    const Vec3 contact = p.r[0] + R1 * d.normalized();
+    EXPECT_NEAR((contact - (p.r[1] - R2 * n)).norm(), 0.0, 1e-13) << "one contact point";
+    const double J = 2.0 * m1 * m2 / (m1 + m2) * v * n.x();
+    EXPECT_NEAR((p.v[1] - J / m2 * n).norm(), 0.0, 1e-13);
+    EXPECT_NEAR((p.v[0] - (Vec3(v, 0, 0) - J / m1 * n)).norm(), 0.0, 1e-13);
+    EXPECT_NEAR((momentum(p) - P0).norm(), 0.0, 1e-14);
+    EXPECT_NEAR(kinetic(p) / K0, 1.0, 1e-14);
+}
+
+TEST(Conservation, BidisperseGasNoOverlapEnergyConserved) {
+    // 400 spheres, 50:50 diameters 1/1.2 and 1.4/1.2, placed at random at Phi = 0.2, grown to
+    // 0.50 and run for 200 collisions per sphere at fixed volume: the kinetic energy and the
+    // momentum stay, no pair overlaps, the diameters keep their ratio after the growth.
+    SizeDistribution d;
+    d.kind = "bidisperse";
+    const std::vector<double> diam = draw_diameters(d, 400, 3);
+    Packing p = random_gas(diam, 0.2, 1.0, 3);
+    ASSERT_LT(max_relative_overlap(p), 1e-12);
+    GrowOptions o;
+    o.gamma = 0.05;
+    o.target_phi = 0.50;
+    const GrowResult g = grow(p, o);
+    ASSERT_TRUE(g.reached_target);
+    for (std::size_t i = 0; i < p.size(); ++i)
+        EXPECT_DOUBLE_EQ(2.0 * p.R[i], diam[i]);
+    const double K0 = kinetic(p);
+    const Vec3 P0 = momentum(p);
+    EventDriven sim(p);
+    sim.advance(kInf, 200 * 400);
+    sim.write_to(p);
+    EXPECT_EQ(sim.stats().collisions, 200u * 400u);
+    EXPECT_NEAR(kinetic(p) / K0, 1.0, 1e-11);
+    EXPECT_NEAR((momentum(p) - P0).norm(), 0.0, 1e-10);
+    EXPECT_LT(max_relative_overlap(p), 1e-10);
+    EXPECT_NEAR(p.phi(), 0.50, 1e-9);
 }
