@@ -222,3 +222,32 @@ TEST(Forces, MomentsAndMobilisationByHand) {
     EXPECT_NEAR(integral, 1.0, 1e-14);
     EXPECT_NEAR(f.P_f[5], 1.0 / 8.0 / 0.5, 1e-14);
 }
+
+TEST(Rattlers, PolydisperseNetworkFollowsTheSameRules) {
+    // The network of FrictionlessSecondSweepAndWeakForces on spheres of five sizes (diameters
+    // 0.6 to 1.4, large and small on either side of each rule): the contact counts and the
+    // force tolerance relative to <N> decide, not the sizes, so the same spheres are rattlers.
+    // Sphere 4 (the largest, three contacts) goes first, then 0 (four, one of them with 4).
+    Packing p = graph(10, 0.0);
+    const double d[10] = {0.6, 1.0, 1.4, 0.8, 1.4, 0.6, 1.2, 1.0, 0.8, 1.4};
+    for (int i = 0; i < 10; ++i)
+        p.R[i] = 0.5 * d[i];
+    const int clique[7] = {1, 2, 3, 5, 6, 7, 8};
+    for (int a = 0; a < 7; ++a)
+        for (int b = a + 1; b < 7; ++b)
+            touch(p, clique[a], clique[b], 0.5 + 0.1 * a + 0.05 * b);
+    for (int j : {1, 2, 3, 4})
+        touch(p, 0, j, 2.0);
+    for (int j : {5, 6})
+        touch(p, 4, j, 3.0);
+    for (int j : {1, 2, 3, 5})
+        touch(p, 9, j, 1e-6);
+    const Backbone b = find_backbone(p);
+    const char expect[10] = {1, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+    for (int i = 0; i < 10; ++i)
+        EXPECT_EQ(b.rattler[i], expect[i]) << "sphere " << i;
+    EXPECT_EQ(b.sweeps, 3);
+    const Coordination c = coordination(p, b);
+    EXPECT_NEAR(c.z_star, 6.0, 1e-12);
+    EXPECT_DOUBLE_EQ(c.x0, 0.3);
+}

@@ -1,5 +1,6 @@
 // Tests of analysis/ pair structure (MODEL.md section 7): g(r) of an ideal gas, z(h) of a lattice
 // with a known gap, and the power-law fit of z(h).
+#include "analysis/bond_order.hpp"
 #include "analysis/structure.hpp"
 
 #include <gtest/gtest.h>
@@ -98,4 +99,40 @@ TEST(PowerLawFit, RecoversExactLawAndReportsRange) {
     const PowerLawFit g = fit_power_law(zh, 1e-4, 0.05);
     EXPECT_NEAR(g.rms_residual, 0.01, 0.005);
     EXPECT_NEAR(g.beta, 0.47, 0.05);
+}
+
+// A known bidisperse configuration: the CsCl structure of k^3 cubic cells of edge b = 1.2,
+// large spheres (d = 1.4/1.2) at the corners and small ones (d = 1/1.2) at the centres, the
+// number-mean diameter 1. Phi = (pi/6)(d_L^3 + d_S^3)/b^3; g(r) (r in units of the mean
+// diameter) has 8 k^3 pairs at b sqrt(3)/2 (small-large) and 6 k^3 at b (3 large-large, 3
+// small-small); bonds at dc = 1.1 times the pair's mean diameter are the small-large ones and
+// the large-large ones (b / d_L = 1.029), not the small-small ones (b / d_S = 1.44).
+TEST(PairCorrelation, BidisperseCsClByHand) {
+    const int k = 6;
+    const double b = 1.2, dS = 1.0 / 1.2, dL = 1.4 / 1.2;
+    Packing p;
+    p.cell.L = Vec3::Constant(k * b);
+    for (int x = 0; x < k; ++x)
+        for (int y = 0; y < k; ++y)
+            for (int z = 0; z < k; ++z) {
+                p.r.push_back(Vec3(x, y, z) * b);
+                p.R.push_back(0.5 * dL);
+                p.r.push_back((Vec3(x, y, z) + Vec3::Constant(0.5)) * b);
+                p.R.push_back(0.5 * dS);
+            }
+    const double n = 2.0 * k * k * k;
+    EXPECT_NEAR(p.phi(), M_PI / 6.0 * (dL * dL * dL + dS * dS * dS) / (b * b * b), 1e-14);
+    const PairCorrelation g = pair_correlation(p, 1.5, 0.013);
+    const auto bin = [&](double r) { return static_cast<std::size_t>(r / g.dr); };
+    EXPECT_EQ(g.pairs[bin(b * std::sqrt(3.0) / 2.0)], 8 * k * k * k);
+    EXPECT_EQ(g.pairs[bin(b)], 6 * k * k * k);
+    long total = 0;
+    for (long c : g.pairs)
+        total += c;
+    EXPECT_EQ(total, 14 * k * k * k); // nothing else closer than 1.5 (next: b sqrt(2) = 1.70)
+    const std::size_t kb = bin(b);
+    const double shell = 4.0 / 3.0 * M_PI * (std::pow((kb + 1) * g.dr, 3) - std::pow(kb * g.dr, 3));
+    EXPECT_NEAR(g.g[kb], 6.0 * k * k * k / (0.5 * n * (n - 1.0) * shell / p.cell.volume()), 1e-9);
+    const BondOrder bo = bond_order(p, 1.1);
+    EXPECT_EQ(bo.n_bonds, 11 * k * k * k);
 }

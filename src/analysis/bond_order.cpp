@@ -1,5 +1,7 @@
 #include "analysis/bond_order.hpp"
 
+#include <algorithm>
+
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
@@ -36,7 +38,13 @@ BondOrder bond_order(const Packing& p, const BondOrderOptions& opt) {
     BondOrder b;
     b.dc = opt.dc;
     b.n = static_cast<int>(p.size());
-    const auto pairs = pairs_within(p, opt.dc);
+    // Unequal spheres: a bond is a centre distance below dc times the pair's mean diameter
+    // R_i + R_j (equal spheres of diameter 1: below dc itself, the paper's rule).
+    const bool equal = std::all_of(p.R.begin(), p.R.end(), [&](double x) { return x == 0.5; });
+    auto pairs = pairs_within(p, equal ? opt.dc : 2.0 * p.max_radius() * opt.dc);
+    if (!equal)
+        std::erase_if(pairs,
+                      [&](const Pair& pr) { return !(pr.r < opt.dc * (p.R[pr.i] + p.R[pr.j])); });
     b.n_bonds = static_cast<int>(pairs.size());
     b.bonds.assign(b.n, 0);
     std::vector<std::array<cplx, 5>> q4(b.n, std::array<cplx, 5>{});

@@ -24,7 +24,7 @@ struct OrderReference {
 std::vector<OrderReference> builtin_order_references(double dc);
 
 struct BondOrderOptions {
-    double dc = 1.4;                        ///< bond cut-off on the centre distance, a
+    double dc = 1.4; ///< bond cut-off on the centre distance, a (unequal spheres: R_i + R_j)
     double crystalline_product = 0.5;       ///< |sum_m qbar6m(i) qbar6m(j)*| threshold
     int crystalline_min_bonds = 7;          ///< crystalline bonds making a crystalline sphere
     double window = 0.05;                   ///< half-width of the classification box in Q4 and Q6

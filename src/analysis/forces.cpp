@@ -1,5 +1,7 @@
 #include "analysis/forces.hpp"
 
+#include <algorithm>
+
 #include <cmath>
 
 namespace granpack::analysis {
@@ -89,7 +91,20 @@ ForceStatistics force_statistics(const Packing& p, const Backbone& b, const Forc
         }
     if (nN > 0 && p.size() > 0) {
         const double z_all = 2.0 * nN / static_cast<double>(p.size());
-        s.pressure_z_phi_N = z_all * p.phi() * (sumN / nN) / M_PI;
+        const bool equal = std::all_of(p.R.begin(), p.R.end(), [&](double x) { return x == 0.5; });
+        if (equal) {
+            s.pressure_z_phi_N = z_all * p.phi() * (sumN / nN) / M_PI;
+        } else {
+            // Unequal spheres: P = n z <N l> / (6 V) with l = R_i + R_j, i.e.
+            // z Phi <N l> / (pi <d^3>), the same check with the contact's lever R_i + R_j.
+            double sumNl = 0.0, d3 = 0.0;
+            for (const auto& c : cs)
+                if (c.N > 0.0) sumNl += c.N * (p.R[c.i] + p.R[c.j]);
+            for (double R : p.R)
+                d3 += 8.0 * R * R * R;
+            d3 /= static_cast<double>(p.size());
+            s.pressure_z_phi_N = z_all * p.phi() * (sumNl / nN) / (M_PI * d3);
+        }
     }
     return s;
 }
