@@ -197,9 +197,9 @@ TEST(SizeDistribution, MeanOneAndTheMomentsOfEachKind) {
     d.ratio = 1.4;
     d.fraction = 0.5;
     const auto b = draw_diameters(d, 1000, 1);
-    EXPECT_NEAR(mean_sd(b).first, 1.0, 1e-15);
+    EXPECT_NEAR(mean_sd(b).first, 1.0, 1e-13); // the round-off of summing 1000 values
     EXPECT_EQ(std::count(b.begin(), b.end(), b.front()), 500);
-    EXPECT_NEAR(b.front(), 1.0 / 1.2, 1e-15);
+    EXPECT_NEAR(b.front(), 1.0 / 1.2, 1e-13);
     EXPECT_NEAR(b.back() / b.front(), 1.4, 1e-14);
     for (const char* kind : {"uniform", "gaussian", "lognormal"}) {
         d.kind = kind;
