@@ -204,27 +204,25 @@ def save(fig, name, title):
 
 if states:
     # State variables against P.
+    def against_P(axes, panels, log_y):
+        """One panel per (key, label, scale): every state's up and down branches against P."""
+        for ax, (key, ylabel, scale) in zip(axes, panels):
+            for i, s in enumerate(states):
+                branch_plot(ax, i, s, key, scale)
+            ax.set_xscale("log")
+            if log_y:
+                ax.set_yscale("log")
+            ax.set_xlabel("P (kPa)")
+            ax.set_ylabel(ylabel)
+        axes[0].legend(fontsize=8)
+
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.5))
-    for ax, key, ylabel, scale in ((axes[0], "phi", "Φ", 1.0), (axes[1], "z_star", "z*", 1.0),
-                                   (axes[2], "x0", "x0 (%)", 100.0)):
-        for i, s in enumerate(states):
-            branch_plot(ax, i, s, key, scale)
-        ax.set_xscale("log")
-        ax.set_xlabel("P (kPa)")
-        ax.set_ylabel(ylabel)
-    axes[0].legend(fontsize=8)
+    against_P(axes, (("phi", "Φ", 1.0), ("z_star", "z*", 1.0), ("x0", "x0 (%)", 100.0)), False)
     save(fig, "mech_state.png", "Φ, z*, x0 against P (up: filled, solid; down: open, dashed)")
 
     # Moduli against P, with the Hertz line.
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
-    for ax, key, ylabel in ((axes[0], "B_MPa", "B (MPa)"), (axes[1], "G_MPa", "G (MPa)")):
-        for i, s in enumerate(states):
-            branch_plot(ax, i, s, key)
-        ax.set_xscale("log")
-        ax.set_yscale("log")
-        ax.set_xlabel("P (kPa)")
-        ax.set_ylabel(ylabel)
-    axes[0].legend(fontsize=8)
+    against_P(axes, (("B_MPa", "B (MPa)", 1.0), ("G_MPa", "G (MPa)", 1.0)), True)
     save(fig, "mech_moduli.png", "B and G against P (static K1 + K2 tensor, contacts elastic)")
 
     # Hertz scaling: B ∝ P^(1/3) at a fixed network, and B a / <K_N> (constant at a fixed
