@@ -4,6 +4,7 @@
 #include "cli/format_commands.hpp"
 #include "cli/moduli.hpp"
 #include "cli/paper.hpp"
+#include "contact/lanes.hpp"
 #include "geometry/state_check.hpp"
 #include "protocol/recipe.hpp"
 
@@ -33,6 +34,13 @@ int main(int argc, char** argv) {
     } catch (const CLI::ParseError& e) {
         fmt::print(stderr, "granpack: {}\n", e.what());
         fmt::print(stderr, "Run with --help for the usage.\n");
+        return 2;
+    }
+    try {
+        // GRANPACK_KERNEL is an input too: checked where it enters, before any work.
+        granpack::contact::kernel_isa();
+    } catch (const std::invalid_argument& e) {
+        fmt::print(stderr, "granpack: {}\n", e.what());
         return 2;
     }
     try {

@@ -231,6 +231,12 @@ case_ opt_dt_factor_half "--dt-factor" "(0, 0.3]" -- prepare A --n 108 --dt-fact
 case_ opt_out_unwritable "--out" "cannot write" -- prepare A --n 108 --out /proc/granpack_badinput.h5 -q
 case_ opt_unknown_state "nosuchstate" "nosuchstate" -- prepare nosuchstate --out out.h5 -q
 case_ opt_unknown_format "--to" "pdb" -- convert base.h5 out.xyz --to pdb
+# The environment variable that forces a contact kernel is checked before any work.
+G_binary=$G
+G=env
+case_ env_kernel_unknown "GRANPACK_KERNEL" "expected scalar, avx2 or avx512" -- \
+  GRANPACK_KERNEL=sse9 "$G_binary" prepare A --n 108 --out out.h5 -q
+G=$G_binary
 
 echo "badinput: $pass passed, $fail failed, $skip known failing (skipped; tests/badinput/KNOWN_FAILING.txt)"
 for s in "${skipped[@]}"; do echo "  known failing: $s"; done
