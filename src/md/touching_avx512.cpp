@@ -21,7 +21,7 @@ int run_avx512(const Input& in, int k0, int k1, int* out_k, int* out_i, double* 
     // Gathers with every lane selected and a zero pass-through: the same loads as
     // _mm512_i32gather_pd, whose undefined pass-through trips GCC 12's -Wmaybe-uninitialized.
     const __m512d zero = _mm512_setzero_pd();
-    auto gather = [zero](__m256i idx, const double* base, int) {
+    auto gather = [zero](__m256i idx, const double* base) {
         return _mm512_mask_i32gather_pd(zero, 0xFF, idx, base, 8);
     };
     int m = 0, nop = 0;
@@ -36,9 +36,9 @@ int run_avx512(const Input& in, int k0, int k1, int* out_k, int* out_i, double* 
         const __m256i jv = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(jp));
         const __m256i iv = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(ip));
         const __m256i j3 = _mm256_mullo_epi32(jv, three), i3 = _mm256_mullo_epi32(iv, three);
-        __m512d ddx = _mm512_sub_pd(gather(j3, r, 8), gather(i3, r, 8));
-        __m512d ddy = _mm512_sub_pd(gather(j3, r + 1, 8), gather(i3, r + 1, 8));
-        __m512d ddz = _mm512_sub_pd(gather(j3, r + 2, 8), gather(i3, r + 2, 8));
+        __m512d ddx = _mm512_sub_pd(gather(j3, r), gather(i3, r));
+        __m512d ddy = _mm512_sub_pd(gather(j3, r + 1), gather(i3, r + 1));
+        __m512d ddz = _mm512_sub_pd(gather(j3, r + 2), gather(i3, r + 2));
         ddx = wrap(ddx, hx, mhx, Lx);
         ddy = wrap(ddy, hy, mhy, Ly);
         ddz = wrap(ddz, hz, mhz, Lz);
@@ -47,9 +47,8 @@ int run_avx512(const Input& in, int k0, int k1, int* out_k, int* out_i, double* 
             _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(ddx, ddx), _mm512_mul_pd(ddy, ddy)),
                           _mm512_mul_pd(ddz, ddz));
         // Equal spheres skip two gathers: R + R is the same sum.
-        const __m512d c = in.contact_mono > 0.0
-                              ? _mm512_set1_pd(in.contact_mono)
-                              : _mm512_add_pd(gather(iv, in.R, 8), gather(jv, in.R, 8));
+        const __m512d c = in.contact_mono > 0.0 ? _mm512_set1_pd(in.contact_mono)
+                                                : _mm512_add_pd(gather(iv, in.R), gather(jv, in.R));
         const __mmask8 close = _mm512_cmp_pd_mask(d2, _mm512_mul_pd(c, c), _CMP_LT_OQ);
         const __m512i act8 = _mm512_maskz_cvtepu8_epi32(
             0xFFFF, _mm_loadl_epi64(reinterpret_cast<const __m128i*>(ap)));

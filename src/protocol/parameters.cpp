@@ -269,7 +269,9 @@ void RecipeParams::update(const nlohmann::json& j, const std::string& where) {
     // The stiffness follows the pressure (glass) unless it is given with it.
     if (j.contains("P_kPa") && !j.contains("kappa")) kappa = 0.0;
     // The size distribution as a whole: each field was checked against its own range above.
-    const std::string bad = size_distribution_problem(size_distribution());
+    // A file's diameters are checked by the stage that reads them (random_gas).
+    const std::string bad =
+        size_dist == "file" ? std::string() : size_distribution_problem(size_distribution());
     if (!bad.empty()) {
         const auto colon = bad.find(':');
         const std::string f = bad.substr(0, colon);
@@ -287,8 +289,6 @@ SizeDistribution RecipeParams::size_distribution() const {
     d.ratio = size_ratio;
     d.fraction = size_fraction;
     d.width = size_width;
-    // The file's diameters are read when they are drawn; a placeholder passes the check here.
-    if (size_dist == "file") d.diameters = {1.0};
     return d;
 }
 
