@@ -3,12 +3,14 @@
 #include "analysis/report.hpp"
 
 #include "contact/hertz_mindlin.hpp"
+#include "contact/overlaps.hpp"
 #include "fixtures.hpp"
 
 #include <gtest/gtest.h>
 
 #include <chrono>
 #include <cmath>
+#include <random>
 
 using namespace granpack;
 using namespace granpack::analysis;
@@ -105,4 +107,40 @@ TEST(Report, SmallestCellIsAnalysedWithTheCutOffsThatFit) {
     EXPECT_FALSE(r["order"].contains("1.4"));
     EXPECT_TRUE(r["order_omitted"].contains("1.4"));
     EXPECT_NEAR(r["order"]["1.1"]["Z"].get<double>(), 12.0, 1e-12) << "fcc: 12 bonds each";
+}
+
+TEST(Report, SameReportForAnyThreadCount) {
+    // A disordered 50:50 mixture (radii 0.42 and 0.58, 2000 spheres at random, Phi ~ 0.5, many
+    // overlaps and so contacts with Hertz forces): every number of the report, g(r) with its
+    // partials, z(h) and the bond order of every cut-off included, the same bits on 1, 2 and 3
+    // threads (the pair rows, histograms and harmonics run on the threads).
+    Packing p;
+    const int n = 2000;
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (int i = 0; i < n; ++i)
+        p.R.push_back(i % 2 ? 0.58 : 0.42);
+    double vs = 0.0;
+    for (double R : p.R)
+        vs += 4.0 / 3.0 * M_PI * R * R * R;
+    p.cell.L = Vec3(1.0, 1.1, 0.9) * std::cbrt(vs / 0.5 / 0.99);
+    for (int i = 0; i < n; ++i)
+        p.r.push_back(Vec3(u(rng), u(rng), u(rng)).cwiseProduct(p.cell.L));
+    p.v.assign(n, Vec3::Zero());
+    p.omega.assign(n, Vec3::Zero());
+    contact::contacts_from_overlaps(p);
+    ASSERT_GT(p.contacts.size(), 1000u);
+    Options opt;
+    opt.curves = true;
+    std::string first;
+    for (int t : {1, 2, 3}) {
+        opt.threads = t;
+        const std::string got = analyze(p, opt).dump();
+        if (t == 1) {
+            first = got;
+            EXPECT_NE(got.find("\"partials\""), std::string::npos);
+        } else {
+            EXPECT_EQ(got, first) << t << " threads";
+        }
+    }
 }

@@ -135,4 +135,38 @@ TEST(PairCorrelation, BidisperseCsClByHand) {
     EXPECT_NEAR(g.g[kb], 6.0 * k * k * k / (0.5 * n * (n - 1.0) * shell / p.cell.volume()), 1e-9);
     const BondOrder bo = bond_order(p, 1.1);
     EXPECT_EQ(bo.n_bonds, 11 * k * k * k);
+
+    // Partials: species 0 small (R = dS/2), 1 large. Small-large pairs only at b sqrt(3)/2, the
+    // 3 k^3 large-large and 3 k^3 small-small ones at b; each normalised by its own pair count.
+    ASSERT_EQ(g.radii.size(), 2u);
+    EXPECT_EQ(g.radii[0], 0.5 * dS);
+    EXPECT_EQ(g.species_n, (std::vector<int>{k * k * k, k * k * k}));
+    ASSERT_EQ(g.partials.size(), 3u);
+    const auto& ss = g.partials[0];
+    const auto& sl = g.partials[1];
+    const auto& ll = g.partials[2];
+    EXPECT_EQ(ss.a * 10 + ss.b, 0);
+    EXPECT_EQ(sl.a * 10 + sl.b, 1);
+    EXPECT_EQ(ll.a * 10 + ll.b, 11);
+    const std::size_t kh = bin(b * std::sqrt(3.0) / 2.0);
+    EXPECT_EQ(sl.pairs[kh], 8 * k * k * k);
+    EXPECT_EQ(ss.pairs[kh] + ll.pairs[kh], 0);
+    EXPECT_EQ(ss.pairs[kb], 3 * k * k * k);
+    EXPECT_EQ(ll.pairs[kb], 3 * k * k * k);
+    EXPECT_EQ(sl.pairs[kb], 0);
+    const double m = k * k * k;
+    const double norm = shell / p.cell.volume();
+    EXPECT_NEAR(ll.g[kb], 3.0 * m / (0.5 * m * (m - 1.0) * norm), 1e-9);
+    const double shell_h =
+        4.0 / 3.0 * M_PI * (std::pow((kh + 1) * g.dr, 3) - std::pow(kh * g.dr, 3));
+    EXPECT_NEAR(sl.g[kh], 8.0 * m / (m * m * shell_h / p.cell.volume()), 1e-9);
+    // g(r) is the pair-count weighted mean of the partials.
+    for (std::size_t q = 0; q < g.g.size(); ++q) {
+        const double w = 0.5 * m * (m - 1.0) * (ss.g[q] + ll.g[q]) + m * m * sl.g[q];
+        EXPECT_NEAR(g.g[q], w / (0.5 * n * (n - 1.0)), 1e-12) << q;
+    }
+    // One size: no partials.
+    Packing mono = p;
+    std::fill(mono.R.begin(), mono.R.end(), 0.4);
+    EXPECT_TRUE(pair_correlation(mono, 1.5, 0.013).partials.empty());
 }

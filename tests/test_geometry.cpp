@@ -8,6 +8,7 @@
 #include "geometry/steinhardt.hpp"
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -139,6 +140,48 @@ TEST(PairSearch, EqualsBruteForceSortedAndCellListed) {
         EXPECT_EQ(seen[k].j, got[k].j);
         EXPECT_EQ(seen[k].d, got[k].d);
     }
+}
+
+TEST(PairSearch, RowsOnAnyThreadCountGiveTheSameList) {
+    // 6 x 7 x 8 bins at rc = 1.2: the cell list, rows walked by 1, 2 and 3 threads. The list
+    // is the brute-force one, sorted by (i, j), and the same bits of d and r every time.
+    const Cell c = box(7.3, 8.5, 9.7);
+    const auto r = random_points(c, 3000, 23);
+    const double rc = 1.2;
+    const int before = omp_get_max_threads();
+    omp_set_num_threads(1);
+    const auto one = pairs_within(c, r, rc);
+    const auto want = brute_pairs(c, r, rc);
+    ASSERT_EQ(one.size(), want.size());
+    for (std::size_t k = 0; k < one.size(); ++k)
+        ASSERT_EQ(std::make_pair(one[k].i, one[k].j), want[k]) << k;
+    for (int t : {2, 3}) {
+        omp_set_num_threads(t);
+        const auto got = pairs_within(c, r, rc);
+        ASSERT_EQ(got.size(), one.size()) << t;
+        for (std::size_t k = 0; k < got.size(); ++k) {
+            ASSERT_EQ(got[k].i, one[k].i);
+            ASSERT_EQ(got[k].j, one[k].j);
+            ASSERT_EQ(got[k].d, one[k].d);
+            ASSERT_EQ(got[k].r, one[k].r);
+        }
+    }
+    omp_set_num_threads(before);
+    // A row visits each j > i within rc once, with the bits of for_each_pair_within.
+    const PairRows rows(c, r, rc);
+    std::size_t seen = 0;
+    for_each_pair_within(c, r, rc, [&](int i, int j, const Vec3& d) {
+        bool found = false;
+        rows.row(i, [&](int jj, const Vec3& dd) {
+            if (jj == j) {
+                EXPECT_EQ(dd, d);
+                found = true;
+            }
+        });
+        EXPECT_TRUE(found) << i << " " << j;
+        ++seen;
+    });
+    EXPECT_EQ(seen, one.size());
 }
 
 TEST(PairSearch, SmallCellFallsBackToAllPairsAtTheNearestImage) {

@@ -4,5 +4,5 @@
 add_library(granpack_analysis STATIC backbone.cpp bond_order.cpp coordination.cpp
                                      forces.cpp structure.cpp motifs.cpp
                                      report.cpp treatment2.cpp)
-target_link_libraries(granpack_analysis PUBLIC granpack_geometry granpack_contact
+target_link_libraries(granpack_analysis PUBLIC granpack_geometry granpack_contact OpenMP::OpenMP_CXX
                                                nlohmann_json::nlohmann_json fmt::fmt)

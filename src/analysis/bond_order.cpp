@@ -46,28 +46,47 @@ BondOrder bond_order(const Packing& p, const BondOrderOptions& opt) {
         std::erase_if(pairs,
                       [&](const Pair& pr) { return !(pr.r < opt.dc * (p.R[pr.i] + p.R[pr.j])); });
     b.n_bonds = static_cast<int>(pairs.size());
+    const std::ptrdiff_t nbonds = static_cast<std::ptrdiff_t>(pairs.size());
+    // Blocks of bonds: Y_4m and Y_6m of a block on the OpenMP threads, then added up in the
+    // order of the (i, j)-sorted list on one thread, so that every sum is the same for any
+    // thread count (l even: Y_lm(-n) = Y_lm(n), the bond counts the same for both ends).
     b.bonds.assign(b.n, 0);
     std::vector<std::array<cplx, 5>> q4(b.n, std::array<cplx, 5>{});
     std::vector<std::array<cplx, 7>> q6(b.n, std::array<cplx, 7>{});
-    cplx y4[5], y6[7];
-    for (const auto& pr : pairs) {
-        // l even: Y_lm(-n) = Y_lm(n), so the bond counts the same for both ends.
-        const Vec3 u = pr.d / pr.r;
-        spherical_harmonics(4, u, y4);
-        spherical_harmonics(6, u, y6);
-        for (int m = 0; m < 5; ++m) {
-            q4[pr.i][m] += y4[m];
-            q4[pr.j][m] += y4[m];
+    std::array<cplx, 5> g4{};
+    std::array<cplx, 7> g6{};
+    constexpr std::ptrdiff_t block = 1 << 14;
+    std::vector<std::array<cplx, 5>> y4(static_cast<std::size_t>(std::min(block, nbonds)));
+    std::vector<std::array<cplx, 7>> y6(y4.size());
+    for (std::ptrdiff_t q0 = 0; q0 < nbonds; q0 += block) {
+        const std::ptrdiff_t q1 = std::min(nbonds, q0 + block);
+#pragma omp parallel for schedule(static)
+        for (std::ptrdiff_t q = q0; q < q1; ++q) {
+            const auto& pr = pairs[static_cast<std::size_t>(q)];
+            const Vec3 u = pr.d / pr.r;
+            spherical_harmonics(4, u, y4[static_cast<std::size_t>(q - q0)].data());
+            spherical_harmonics(6, u, y6[static_cast<std::size_t>(q - q0)].data());
         }
-        for (int m = 0; m < 7; ++m) {
-            q6[pr.i][m] += y6[m];
-            q6[pr.j][m] += y6[m];
+        for (std::ptrdiff_t q = q0; q < q1; ++q) {
+            const auto& pr = pairs[static_cast<std::size_t>(q)];
+            const auto& a4 = y4[static_cast<std::size_t>(q - q0)];
+            const auto& a6 = y6[static_cast<std::size_t>(q - q0)];
+            for (int m = 0; m < 5; ++m) {
+                q4[pr.i][m] += a4[m];
+                q4[pr.j][m] += a4[m];
+                g4[m] += a4[m];
+            }
+            for (int m = 0; m < 7; ++m) {
+                q6[pr.i][m] += a6[m];
+                q6[pr.j][m] += a6[m];
+                g6[m] += a6[m];
+            }
+            ++b.bonds[pr.i];
+            ++b.bonds[pr.j];
         }
-        ++b.bonds[pr.i];
-        ++b.bonds[pr.j];
     }
-    b.Q4_global = global_bond_order(pairs, 4);
-    b.Q6_global = global_bond_order(pairs, 6);
+    b.Q4_global = global_order_from_sum(g4, pairs.size());
+    b.Q6_global = global_order_from_sum(g6, pairs.size());
     b.Q4.assign(b.n, 0.0);
     b.Q6.assign(b.n, 0.0);
     b.qbar6.assign(b.n, std::array<cplx, 7>{});
@@ -94,8 +113,16 @@ BondOrder bond_order(const Packing& p, const BondOrderOptions& opt) {
     }
 
     b.crystalline_bonds.assign(b.n, 0);
-    for (const auto& pr : pairs)
-        if (std::abs(dot_full(b.qbar6[pr.i], b.qbar6[pr.j])) >= opt.crystalline_product) {
+    std::vector<char> solid(pairs.size());
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t q = 0; q < nbonds; ++q) {
+        const auto& pr = pairs[static_cast<std::size_t>(q)];
+        solid[static_cast<std::size_t>(q)] =
+            std::abs(dot_full(b.qbar6[pr.i], b.qbar6[pr.j])) >= opt.crystalline_product;
+    }
+    for (std::size_t q = 0; q < pairs.size(); ++q)
+        if (solid[q]) {
+            const auto& pr = pairs[q];
             ++b.n_crystalline_bonds;
             ++b.crystalline_bonds[pr.i];
             ++b.crystalline_bonds[pr.j];

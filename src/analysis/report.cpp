@@ -8,6 +8,9 @@
 
 #include <fmt/format.h>
 
+#include <omp.h>
+
+#include <chrono>
 #include <cmath>
 
 namespace granpack::analysis {
@@ -45,9 +48,55 @@ json class_json(const ContactClassForces& c, bool tangential_known) {
     return j;
 }
 
+/// The calling thread's OpenMP team size for the lifetime of the guard (0: left as it is).
+/// omp_set_num_threads sets the calling thread's own ICV, so samples analysed at once on
+/// several std::threads (the study's jobs) each keep their own.
+class ThreadScope {
+  public:
+    explicit ThreadScope(int threads) : previous_(omp_get_max_threads()), set_(threads > 0) {
+        if (set_) omp_set_num_threads(threads);
+    }
+    ~ThreadScope() {
+        if (set_) omp_set_num_threads(previous_);
+    }
+    ThreadScope(const ThreadScope&) = delete;
+    ThreadScope& operator=(const ThreadScope&) = delete;
+
+  private:
+    int previous_;
+    bool set_;
+};
+
+/// Times the steps of analyze() and reports those of a second or more to Options::progress.
+class StepClock {
+  public:
+    explicit StepClock(const Options& opt) : opt_(opt), start_(now()), last_(start_) {}
+    void done(const std::string& step) {
+        const auto t = now();
+        const double s = std::chrono::duration<double>(t - last_).count();
+        last_ = t;
+        if (opt_.progress && s >= 1.0)
+            opt_.progress(step, s, std::chrono::duration<double>(t - start_).count());
+    }
+
+  private:
+    static std::chrono::steady_clock::time_point now() { return std::chrono::steady_clock::now(); }
+    const Options& opt_;
+    std::chrono::steady_clock::time_point start_, last_;
+};
+
+json partials_json(const PairCorrelation& g) {
+    json parts = json::array();
+    for (const auto& q : g.partials)
+        parts.push_back({{"a", q.a}, {"b", q.b}, {"g", q.g}});
+    return {{"radii", g.radii}, {"n", g.species_n}, {"partials", parts}};
+}
+
 } // namespace
 
 json analyze(const Packing& p, const Options& opt, const TreatmentII* t2) {
+    const ThreadScope threads(opt.threads);
+    StepClock clock(opt);
     json j;
     const int n = static_cast<int>(p.size());
     j["n"] = n;
@@ -89,8 +138,10 @@ json analyze(const Packing& p, const Options& opt, const TreatmentII* t2) {
                    {"yz", st(1, 2)},
                    {"kinetic_pressure", s.kinetic.trace() / 3.0}};
 
+    clock.done("stress");
     const Backbone b = find_backbone(p, opt.rattler_tolerance, opt.min_contacts);
     const Coordination c = coordination(p, b);
+    clock.done("rattlers and coordination");
     j["rattler_tolerance"] = opt.rattler_tolerance;
     j["min_contacts"] = b.min_contacts;
     j["sweeps"] = b.sweeps;
@@ -123,6 +174,7 @@ json analyze(const Packing& p, const Options& opt, const TreatmentII* t2) {
                                            std::pow(M_PI / c.z, 2.0 / 3.0) / p.material.kappa
                                      : 0.0;
 
+    clock.done("forces");
     std::vector<char> backbone(n);
     for (int i = 0; i < n; ++i)
         backbone[i] = !b.rattler[i];
@@ -159,8 +211,10 @@ json analyze(const Packing& p, const Options& opt, const TreatmentII* t2) {
             jz["h"] = zh.h;
             jz["z"] = zh.z;
             j["pair_correlation"][name] = {{"n", g.n}, {"dr", g.dr}, {"r", g.r}, {"g", g.g}};
+            if (!g.partials.empty()) j["pair_correlation"][name]["species"] = partials_json(g);
         }
         j["z_h"][name] = jz;
+        clock.done(fmt::format("g(r) and z(h), treatment {}", name));
     }
 
     for (double dc : opt.dc) {
@@ -191,6 +245,7 @@ json analyze(const Packing& p, const Options& opt, const TreatmentII* t2) {
         for (std::size_t k = 0; k < o.references.size(); ++k)
             jo["fractions"][o.references[k].name] = o.reference_fractions[k];
         j["order"][dc_key(dc)] = jo;
+        clock.done(fmt::format("bond order, d_c = {}", dc));
     }
 
     const Motifs m = contact_motifs(p, b);
@@ -218,6 +273,7 @@ json analyze(const Packing& p, const Options& opt, const TreatmentII* t2) {
                                      {"N_ik", ds.N_ik}});
     }
     j["divalent"] = jd;
+    clock.done("motifs and divalent spheres");
     return j;
 }
 

@@ -8,6 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <functional>
+#include <string>
 #include <vector>
 
 namespace granpack::analysis {
@@ -30,6 +32,12 @@ struct Options {
     bool tangential_forces_known = true;
     bool curves = true;         ///< write P(f), g(r), z(h) arrays
     bool divalent_list = false; ///< write every divalent sphere
+    /// OpenMP threads of the pair searches, g(r), z(h) and bond order (0: OpenMP's default,
+    /// OMP_NUM_THREADS or every core). Every result is the same for any thread count.
+    int threads = 0;
+    /// Called after each step of analyze() that took at least a second (large packings): the
+    /// step, its wall time and the time since analyze() began, in seconds.
+    std::function<void(const std::string& step, double seconds, double total)> progress;
 };
 
 /// The documented JSON report of one packing (docs/ANALYSIS.md lists every key). With `t2`,

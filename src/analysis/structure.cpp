@@ -3,6 +3,7 @@
 #include "geometry/pair_search.hpp"
 
 #include <Eigen/Dense>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -22,6 +23,27 @@ int count_selected(const Packing& p, const std::vector<char>& include) {
 }
 } // namespace
 
+namespace {
+/// Every selected pair (i < j) with centre distance below rc, on the OpenMP threads: f(t, i, j,
+/// r) with t the thread's index into per-thread accumulators (sized omp_get_max_threads()).
+template <class F>
+void for_selected_pairs(const Packing& p, double rc, const std::vector<char>& include, F&& f) {
+    const PairRows rows(p.cell, p.r, rc);
+    const int n = rows.size();
+#pragma omp parallel
+    {
+        const int t = omp_get_thread_num();
+#pragma omp for schedule(dynamic, 1024)
+        for (int i = 0; i < n; ++i) {
+            if (!selected(include, i)) continue;
+            rows.row(i, [&](int j, const Vec3& d) {
+                if (selected(include, j)) f(t, i, j, std::sqrt(d.squaredNorm()));
+            });
+        }
+    }
+}
+} // namespace
+
 PairCorrelation pair_correlation(const Packing& p, double r_max, double dr,
                                  const std::vector<char>& include) {
     PairCorrelation g;
@@ -33,19 +55,66 @@ PairCorrelation pair_correlation(const Packing& p, double r_max, double dr,
     g.r.resize(bins);
     g.g.assign(bins, 0.0);
     g.pairs.assign(bins, 0);
-    for (const auto& pr : pairs_within(p, r_max)) {
-        if (!selected(include, pr.i) || !selected(include, pr.j)) continue;
-        const int k = static_cast<int>(pr.r / dr);
-        if (k < bins) ++g.pairs[k];
+
+    // Species: the distinct radii, when there are 2 to kMaxSpecies of them.
+    std::vector<double> radii(p.R.begin(), p.R.end());
+    std::sort(radii.begin(), radii.end());
+    radii.erase(std::unique(radii.begin(), radii.end()), radii.end());
+    const bool mixture = radii.size() >= 2 && radii.size() <= static_cast<std::size_t>(kMaxSpecies);
+    const int ns = mixture ? static_cast<int>(radii.size()) : 1;
+    std::vector<int> species(p.size(), 0);
+    if (mixture) {
+        g.radii = radii;
+        g.species_n.assign(ns, 0);
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            species[i] = static_cast<int>(std::lower_bound(radii.begin(), radii.end(), p.R[i]) -
+                                          radii.begin());
+            if (selected(include, static_cast<int>(i))) ++g.species_n[species[i]];
+        }
     }
+    const std::size_t cells = static_cast<std::size_t>(ns * ns) * static_cast<std::size_t>(bins);
+    std::vector<std::vector<long>> count(static_cast<std::size_t>(omp_get_max_threads()),
+                                         std::vector<long>(cells, 0));
+    for_selected_pairs(p, r_max, include, [&](int t, int i, int j, double r) {
+        const int k = static_cast<int>(r / dr);
+        if (k >= bins) return;
+        const int a = std::min(species[i], species[j]), b = std::max(species[i], species[j]);
+        ++count[static_cast<std::size_t>(t)][static_cast<std::size_t>((a * ns + b) * bins + k)];
+    });
+    std::vector<long> total(cells, 0);
+    for (const auto& c : count)
+        for (std::size_t q = 0; q < cells; ++q)
+            total[q] += c[q];
+
     const double V = p.cell.volume();
-    const double n_pairs = 0.5 * g.n * (g.n - 1.0);
+    std::vector<double> shell(bins);
     for (int k = 0; k < bins; ++k) {
         const double r0 = k * dr, r1 = (k + 1) * dr;
         g.r[k] = 0.5 * (r0 + r1);
-        const double shell = 4.0 / 3.0 * M_PI * (r1 * r1 * r1 - r0 * r0 * r0);
-        g.g[k] = n_pairs > 0.0 ? g.pairs[k] / (n_pairs * shell / V) : 0.0;
+        shell[k] = 4.0 / 3.0 * M_PI * (r1 * r1 * r1 - r0 * r0 * r0);
     }
+    for (int a = 0; a < ns; ++a)
+        for (int b = a; b < ns; ++b)
+            for (int k = 0; k < bins; ++k)
+                g.pairs[k] += total[static_cast<std::size_t>((a * ns + b) * bins + k)];
+    const double n_pairs = 0.5 * g.n * (g.n - 1.0);
+    for (int k = 0; k < bins; ++k)
+        g.g[k] = n_pairs > 0.0 ? g.pairs[k] / (n_pairs * shell[k] / V) : 0.0;
+    if (mixture)
+        for (int a = 0; a < ns; ++a)
+            for (int b = a; b < ns; ++b) {
+                PairCorrelation::Partial part;
+                part.a = a;
+                part.b = b;
+                const double na = g.species_n[a], nb = g.species_n[b];
+                const double np = a == b ? 0.5 * na * (na - 1.0) : na * nb;
+                part.pairs.assign(total.begin() + (a * ns + b) * bins,
+                                  total.begin() + (a * ns + b + 1) * bins);
+                part.g.assign(bins, 0.0);
+                for (int k = 0; k < bins; ++k)
+                    part.g[k] = np > 0.0 ? part.pairs[k] / (np * shell[k] / V) : 0.0;
+                g.partials.push_back(std::move(part));
+            }
     return g;
 }
 
@@ -62,10 +131,15 @@ GapCoordination gap_coordination(const Packing& p, double h_min, double h_max,
         1 + static_cast<int>(std::lround(points_per_decade * std::log10(h_max / h_min)));
     for (int k = 0; k < points; ++k)
         zh.h.push_back(h_min * std::pow(h_max / h_min, points > 1 ? k / (points - 1.0) : 0.0));
+    std::vector<std::vector<double>> part(static_cast<std::size_t>(omp_get_max_threads()));
+    for_selected_pairs(p, 2.0 * p.max_radius() + h_max, include,
+                       [&](int t, int i, int j, double r) {
+                           part[static_cast<std::size_t>(t)].push_back(r - p.R[i] - p.R[j]);
+                       });
     std::vector<double> gaps;
-    for (const auto& pr : pairs_within(p, 2.0 * p.max_radius() + h_max)) {
-        if (!selected(include, pr.i) || !selected(include, pr.j)) continue;
-        gaps.push_back(pr.r - p.R[pr.i] - p.R[pr.j]);
+    for (auto& v : part) {
+        gaps.insert(gaps.end(), v.begin(), v.end());
+        std::vector<double>().swap(v);
     }
     std::sort(gaps.begin(), gaps.end());
     zh.z.resize(points);

@@ -10,21 +10,35 @@ namespace granpack::analysis {
 /// Pair correlation g(r) of the spheres selected by `include` (all when empty), normalised so
 /// that n points placed independently and uniformly in the cell give 1 in every bin:
 /// g(r_k) = N_k / [ (n (n - 1) / 2) (V_shell,k / V) ], N_k the pairs with r in bin k.
+/// With a few distinct radii (a mixture: 2 to kMaxSpecies of them) the partial g_ab(r) of every
+/// species pair a <= b too, each normalised the same way by its own pair count: n_a (n_a - 1) / 2
+/// for a = b, n_a n_b for a != b; the pair-count weighted mean of the partials is g(r).
 struct PairCorrelation {
     int n = 0;             ///< spheres counted
     double dr = 0.0;       ///< bin width, a
     std::vector<double> r; ///< bin centres, a
     std::vector<double> g;
     std::vector<long> pairs; ///< N_k, for error bars (relative error ~ 1/sqrt(N_k))
+    struct Partial {
+        int a = 0, b = 0; ///< species, indices into `radii`
+        std::vector<double> g;
+        std::vector<long> pairs;
+    };
+    std::vector<double> radii;     ///< the species' radii, ascending (empty: one size, or too many)
+    std::vector<int> species_n;    ///< selected spheres of each species
+    std::vector<Partial> partials; ///< (0,0), (0,1), ..., (1,1), ... in that order
 };
-/// r_max (a) is clipped below half the shortest cell edge.
+inline constexpr int kMaxSpecies = 4;
+/// r_max (a) is clipped below half the shortest cell edge. On the OpenMP threads; integer
+/// counts, so the same result for any thread count.
 PairCorrelation pair_correlation(const Packing& p, double r_max, double dr,
                                  const std::vector<char>& include = {});
 
 /// Gap-dependent coordination z(h): mean number of neighbours j of a selected sphere with
 /// gap r_ij - R_i - R_j below h (contacts, gap <= 0, count at every h), among the spheres
 /// selected by `include` (all when empty): z(h) = 2 #{pairs with gap < h} / n_selected.
-/// Treatment I selects all spheres, treatment III the backbone.
+/// Treatment I selects all spheres, treatment III the backbone. On the OpenMP threads (the
+/// gaps are sorted before counting: the same result for any thread count).
 struct GapCoordination {
     int n = 0;             ///< spheres counted
     std::vector<double> h; ///< gaps, a (logarithmic grid)

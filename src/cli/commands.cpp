@@ -49,6 +49,8 @@ struct AnalyzeArgs {
     std::vector<std::string> treatments{"I", "III"};
     std::vector<double> dc = analysis::Options{}.dc;
     double fit_hmax = analysis::Options{}.fit_h_max;
+    int threads = analysis::Options{}.threads;
+    bool quiet = false;
     bool rigidity = false;
     bool curves = false;
     bool divalent_list = false;
@@ -312,6 +314,7 @@ int run_analyze() {
     opt.fit_h_max = a.fit_hmax;
     opt.curves = a.curves;
     opt.divalent_list = a.divalent_list;
+    opt.threads = a.threads;
     bool treatment_II = false;
     for (const auto& t : a.treatments) {
         if (t == "II")
@@ -321,6 +324,7 @@ int run_analyze() {
     }
     std::vector<nlohmann::json> reports;
     for (const auto& f : a.files) {
+        const auto t0 = std::chrono::steady_clock::now();
         Packing p;
         bool tangential_known = true;
         if (is_lammps_dump(f, a.format)) {
@@ -344,6 +348,18 @@ int run_analyze() {
         }
         analysis::Options o = opt;
         o.tangential_forces_known = tangential_known;
+        if (!a.quiet) {
+            // Steps of a second or more (packings of ~10^5 spheres and up), on stderr.
+            const double read_s =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            if (read_s >= 1.0)
+                fmt::print(stderr, "analyze {}: read {} spheres, {} contacts: {:.1f} s\n", f,
+                           p.size(), p.contacts.size(), read_s);
+            o.progress = [f, read_s](const std::string& step, double s, double total) {
+                fmt::print(stderr, "analyze {}: {}: {:.1f} s (total {:.1f} s)\n", f, step, s,
+                           read_s + total);
+            };
+        }
         std::optional<analysis::TreatmentII> t2;
         if (treatment_II) t2 = protocol::treatment_II(p, o); // dynamics: protocol/, not analysis/
         nlohmann::json r = analysis::analyze(p, o, t2 ? &*t2 : nullptr);
@@ -481,6 +497,13 @@ void add_analyze(CLI::App& app) {
                      "upper end of the z(h) power-law fit, in a (paper: 0.3 A, 0.2 B, "
                      "0.04 C, 0.05 D)")
         ->capture_default_str();
+    analyze_cmd
+        ->add_option("--threads", a.threads,
+                     "OpenMP threads (0: OMP_NUM_THREADS or every core); results do not depend "
+                     "on it")
+        ->check(CLI::Range(0, 1024))
+        ->capture_default_str();
+    analyze_cmd->add_flag("--quiet,-q", a.quiet, "no progress lines (steps of a second or more)");
     analyze_cmd->add_flag("--rigidity", a.rigidity, "rigidity and stiffness (SPQR, CHOLMOD)");
     analyze_cmd->add_flag("--curves", a.curves, "include P(f), g(r), z(h) arrays in the JSON");
     analyze_cmd->add_flag("--divalent-list", a.divalent_list, "list every divalent sphere");

@@ -98,7 +98,7 @@ std::vector<std::string> with_cycles(const std::vector<std::string>& states) {
 
 } // namespace
 
-study::SampleWork sample_work(bool rigidity, bool treatment_II) {
+study::SampleWork sample_work(bool rigidity, bool treatment_II, int threads) {
     study::SampleWork work;
     work.prepare = [](const protocol::Recipe& rec, const protocol::RecipeParams& par,
                       const study::Sample& s, const std::string& from, bool shared_screen) {
@@ -109,9 +109,10 @@ study::SampleWork sample_work(bool rigidity, bool treatment_II) {
         po.from = from;
         return prepare_to_file(rec, par, s.file, po);
     };
-    work.analyze = [rigidity, treatment_II](const Packing& p) {
+    work.analyze = [rigidity, treatment_II, threads](const Packing& p) {
         analysis::Options ao;
         ao.curves = true;
+        ao.threads = std::max(1, threads);
         std::optional<analysis::TreatmentII> t2;
         if (treatment_II) t2 = protocol::treatment_II(p, ao); // dynamics: protocol/
         nlohmann::json r = analysis::analyze(p, ao, t2 ? &*t2 : nullptr);
@@ -128,7 +129,8 @@ std::optional<int> run_paper() {
     if (args.mechanics) args.study.states = with_cycles(args.study.states);
     // Only the study commands (paper, sensitivity) initialise MPI, for the whole command.
     const study::MpiRanks ranks;
-    const study::SampleWork work = sample_work(args.rigidity, args.treatment_II);
+    const study::SampleWork work =
+        sample_work(args.rigidity, args.treatment_II, args.study.threads);
     std::optional<study::StudyResults> done;
     try {
         done = study::run_study(args.study, work, &ranks);

@@ -19,7 +19,7 @@ std::optional<int> run_paper();
 /// How a study (paper, sensitivity) makes and analyses one sample: as `granpack prepare` does
 /// (resuming from its checkpoint, replacing a stale one), then `granpack analyze --curves`, with
 /// treatment II (`--treatment I,II,III`) when `treatment_II` and the rigidity analysis when
-/// `rigidity`.
-study::SampleWork sample_work(bool rigidity, bool treatment_II);
+/// `rigidity`. The analysis runs on `threads` OpenMP threads, as the sample's preparation does.
+study::SampleWork sample_work(bool rigidity, bool treatment_II, int threads);
 
 } // namespace granpack::cli

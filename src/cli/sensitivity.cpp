@@ -69,8 +69,9 @@ std::optional<int> run_sensitivity() {
     const study::MpiRanks ranks;
     std::optional<nlohmann::json> done;
     try {
-        done =
-            study::run_sensitivity(args.options, plan, sample_work(args.rigidity, false), &ranks);
+        done = study::run_sensitivity(args.options, plan,
+                                      sample_work(args.rigidity, false, args.options.study.threads),
+                                      &ranks);
     } catch (const study::StudyError& e) {
         throw UsageError(e.what());
     }

@@ -29,12 +29,31 @@ struct Pair {
 /// (nearbyint and negation are symmetric). The order of the calls is that of the bins:
 /// deterministic but not sorted, for consumers that sort, take a maximum or fill per-sphere
 /// rows (Verlet list, overlap checks); sums over pairs take pairs_within.
+namespace detail {
+/// Bins per axis of the periodic cell list for cut-off rc: side >= rc; beyond max(1e7, 8 n)
+/// bins (no packing comes near: 10^6 spheres at Phi = 0.6 need ~1e6) they are widened in
+/// proportion, which only changes the order of the pairs, so that a cell a diverging run blew
+/// up (or a NaN) cannot overflow the bin count. Throws BlowUp for non-finite lengths.
+std::array<int, 3> cell_list_bins(const Cell& cell, int n, double rc);
+/// Scaled positions, each checked finite (BlowUp naming the sphere otherwise).
+std::vector<Vec3> scaled_positions(const Cell& cell, const std::vector<Vec3>& r);
+} // namespace detail
+
+/// f(i, j, d) once for every pair i < j whose nearest-image branch vector d = r_j - r_i (a)
+/// is shorter than rc (a). The one periodic cell list: bins of side >= rc, O(n) at fixed
+/// density. With fewer than 3 bins along an axis the 27 neighbouring bins would repeat, so
+/// such small cells fall back to all pairs (i ascending, then j), each once at its nearest
+/// image: any rc > 0 is allowed. d is the nearest image of the difference of the wrapped
+/// scaled positions, times L, and the same bits whichever of i, j the bins meet first
+/// (nearbyint and negation are symmetric). The order of the calls is that of the bins:
+/// deterministic but not sorted, for consumers that sort, take a maximum or fill per-sphere
+/// rows (Verlet list, overlap checks); sums over pairs take pairs_within. One thread; the
+/// analyses of large packings walk PairRows from several.
 template <class F>
 void for_each_pair_within(const Cell& cell, const std::vector<Vec3>& r, double rc, F&& f) {
     const int n = static_cast<int>(r.size());
-    std::vector<Vec3> s(n);
-    for (int i = 0; i < n; ++i)
-        s[i] = cell.to_scaled(r[i]);
+    const std::array<int, 3> m = detail::cell_list_bins(cell, n, rc);
+    const std::vector<Vec3> s = detail::scaled_positions(cell, r);
     const double rc2 = rc * rc;
     auto consider = [&](int i, int j) {
         const Vec3 d = cell.minimum_image_scaled(s[j] - s[i]);
@@ -46,25 +65,6 @@ void for_each_pair_within(const Cell& cell, const std::vector<Vec3>& r, double r
                 f(j, i, Vec3(-d));
         }
     };
-    // A cell that a diverging run blew up (or a NaN) must not overflow the bin count: beyond
-    // max(1e7, 8 n) bins (no packing comes near: 10^6 spheres at Phi = 0.6 need ~1e6), the
-    // bins are widened in proportion, which only changes the order of the calls.
-    std::array<double, 3> bins;
-    for (int a = 0; a < 3; ++a) {
-        bins[a] = std::max(1.0, std::floor(cell.L[a] / rc));
-        if (!(bins[a] < 1e300))
-            throw BlowUp("pair search: cell length " + std::to_string(cell.L[a]) + " and cut-off " +
-                         std::to_string(rc) + " give no finite bin count");
-    }
-    const double limit = std::max(1e7, 8.0 * static_cast<double>(n));
-    const double total = bins[0] * bins[1] * bins[2];
-    const double shrink = total > limit ? std::cbrt(limit / total) : 1.0;
-    std::array<int, 3> m;
-    for (int a = 0; a < 3; ++a)
-        m[a] = static_cast<int>(std::max(1.0, std::floor(bins[a] * shrink)));
-    for (int i = 0; i < n; ++i)
-        if (!(s[i][0] >= 0.0 && s[i][1] >= 0.0 && s[i][2] >= 0.0))
-            throw BlowUp("pair search: sphere " + std::to_string(i) + " has a non-finite position");
     if (m[0] < 3 || m[1] < 3 || m[2] < 3) {
         for (int i = 0; i < n; ++i)
             for (int j = i + 1; j < n; ++j)
@@ -100,10 +100,63 @@ void for_each_pair_within(const Cell& cell, const std::vector<Vec3>& r, double r
             }
 }
 
+/// The same cell list (detail::cell_list_bins) walked by rows, for several threads at once:
+/// row(i, f) calls f(j, d) for every j > i with |d| < rc, d = r_j - r_i at the nearest image
+/// with the bits for_each_pair_within gives, in an order fixed by the bins (not sorted in j).
+/// Rows are independent, so a parallel loop over i visits every pair once and each row the
+/// same way whatever the thread count. The spheres are stored bin by bin, so a row reads
+/// contiguous memory. Small cells (fewer than 3 bins on an axis) fall back to all j > i.
+class PairRows {
+  public:
+    PairRows(const Cell& cell, const std::vector<Vec3>& r, double rc);
+    int size() const { return static_cast<int>(s_.size()); }
+
+    template <class F>
+    void row(int i, F&& f) const {
+        const Vec3 si = s_[i];
+        auto visit = [&](int k0, int k1) {
+            for (int k = k0; k < k1; ++k) {
+                const int j = item_[k];
+                if (j <= i) continue;
+                const Vec3 d = cell_.minimum_image_scaled(sorted_[k] - si);
+                if (d.squaredNorm() < rc2_) f(j, d);
+            }
+        };
+        if (all_pairs_) {
+            visit(0, size());
+            return;
+        }
+        const int b = bin_[i];
+        const int cz = b % m_[2], cy = (b / m_[2]) % m_[1], cx = b / (m_[1] * m_[2]);
+        for (int dx = -1; dx <= 1; ++dx) {
+            const int bx = (cx + dx + m_[0]) % m_[0];
+            for (int dy = -1; dy <= 1; ++dy) {
+                const int by = (cy + dy + m_[1]) % m_[1];
+                for (int dz = -1; dz <= 1; ++dz) {
+                    const int b1 = (bx * m_[1] + by) * m_[2] + (cz + dz + m_[2]) % m_[2];
+                    visit(start_[b1], start_[b1 + 1]);
+                }
+            }
+        }
+    }
+
+  private:
+    Cell cell_;
+    double rc2_ = 0.0;
+    std::array<int, 3> m_{};
+    bool all_pairs_ = false;
+    std::vector<Vec3> s_;      ///< scaled positions, by sphere
+    std::vector<int> bin_;     ///< bin of each sphere
+    std::vector<int> start_;   ///< spheres of bin b: item_[start_[b] .. start_[b + 1])
+    std::vector<int> item_;    ///< sphere indices bin by bin, ascending within a bin
+    std::vector<Vec3> sorted_; ///< s_ in item_ order
+};
+
 /// All pairs i < j with centre distance below `rcut` (a), sorted by (i, j), so that sums over
 /// pairs do not depend on the binning. Requires rcut < min(L_a)/2, where the nearest image
 /// is the only one within rcut (each pair is then one bond); throws std::invalid_argument
-/// otherwise.
+/// otherwise. Built from PairRows on the OpenMP threads (the current omp_get_max_threads()):
+/// the same pairs, order and bits for any thread count.
 std::vector<Pair> pairs_within(const Cell& cell, const std::vector<Vec3>& r, double rcut);
 inline std::vector<Pair> pairs_within(const Packing& p, double rcut) {
     return pairs_within(p.cell, p.r, rcut);

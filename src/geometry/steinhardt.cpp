@@ -50,9 +50,7 @@ double global_order(const std::vector<Pair>& bonds) {
         for (std::size_t m = 0; m < M; ++m)
             g[m] += y[m];
     }
-    for (auto& c : g)
-        c /= static_cast<double>(bonds.size());
-    return steinhardt(g);
+    return global_order_from_sum(g, bonds.size());
 }
 
 } // namespace

@@ -45,6 +45,17 @@ double steinhardt(const std::array<std::complex<double>, M>& q) {
     return std::sqrt(4.0 * M_PI / (2.0 * l + 1.0) * norm2_full(q));
 }
 
+/// Q_l of the mean of Y_lm over `bonds` bonds, from their sum (m >= 0 half, l = M - 1): the
+/// normalisation of global_bond_order, for callers that hold the harmonics already. 0 without
+/// bonds.
+template <std::size_t M>
+double global_order_from_sum(std::array<std::complex<double>, M> sum, std::size_t bonds) {
+    if (bonds == 0) return 0.0;
+    for (auto& c : sum)
+        c /= static_cast<double>(bonds);
+    return steinhardt(sum);
+}
+
 /// Global Steinhardt order Q_l (even l <= 12, MODEL.md section 7): q_lm = mean of Y_lm(d/r) over
 /// the bonds, summed in their order, Q_l = [4 pi/(2l+1) sum_m |q_lm|^2]^(1/2). Even l: Y_lm(-n)
 /// = Y_lm(n), so each bond counts once whatever its orientation. Returns 0 without bonds.
