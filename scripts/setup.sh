@@ -8,7 +8,7 @@ PACKAGES=(build-essential cmake pkg-config libeigen3-dev libsuitesparse-dev libh
           libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev libgtest-dev
           libgmock-dev libbenchmark-dev pybind11-dev python3-dev python3-numpy python3-h5py
           python3-matplotlib libpng-dev clang-format libopenmpi-dev openmpi-bin
-          libopenblas0-serial clang libclang-rt-dev)
+          libopenblas0-serial clang libclang-rt-dev voro++-dev)
 OPTIONAL=(lammps python3-vtk9)
 if [[ "${1:-}" != "--no-install" ]]; then
   missing=()

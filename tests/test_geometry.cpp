@@ -6,6 +6,7 @@
 #include "geometry/pair_search.hpp"
 #include "geometry/size_distribution.hpp"
 #include "geometry/steinhardt.hpp"
+#include "geometry/voronoi.hpp"
 
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -295,4 +296,56 @@ TEST(SizeDistribution, RandomGasHasNoOverlapAndThePhi) {
     }
     // Random sequential addition of equal spheres stops near 0.38: 0.6 is refused.
     EXPECT_THROW(random_gas(std::vector<double>(200, 1.0), 0.6, 1.0, 1), std::invalid_argument);
+}
+
+TEST(Voronoi, LatticesAndThePoissonMeanCoordination) {
+    // fcc: the Voronoi cell is the rhombic dodecahedron, 12 faces; bcc: the truncated
+    // octahedron, 8 + 6 faces. Equal radii: the radical tessellation is the ordinary one.
+    const Packing fcc = test::fcc_unit(4);
+    const auto f = radical_voronoi_pairs(fcc.cell, fcc.r, fcc.R);
+    EXPECT_EQ(f.size(), 6u * fcc.size());
+    EXPECT_NEAR(global_bond_order(f, 6), 0.574524, 1e-6);
+    const auto near = pairs_within(fcc, 1.2); // the same bonds as the first shell, same bits
+    ASSERT_EQ(near.size(), f.size());
+    for (std::size_t k = 0; k < f.size(); ++k) {
+        EXPECT_EQ(f[k].i, near[k].i);
+        EXPECT_EQ(f[k].j, near[k].j);
+        EXPECT_EQ(f[k].d, near[k].d);
+    }
+    const int k = 5;
+    const Cell c = box(k, k, k);
+    std::vector<Vec3> bcc;
+    for (int x = 0; x < k; ++x)
+        for (int y = 0; y < k; ++y)
+            for (int z = 0; z < k; ++z) {
+                bcc.emplace_back(x + 0.01, y + 0.01, z + 0.01);
+                bcc.emplace_back(x + 0.51, y + 0.51, z + 0.51);
+            }
+    EXPECT_EQ(radical_voronoi_pairs(c, bcc, std::vector<double>(bcc.size(), 0.4)).size(),
+              7u * bcc.size());
+    // Poisson points: the mean number of faces of a Voronoi cell is 2 + 48 pi^2 / 35 = 15.535
+    // (Meijering 1953); 4000 points give it within ~0.05 (the cell-to-cell spread is ~3.3).
+    const Cell big = box(16.0, 17.0, 15.0);
+    const auto pts = random_points(big, 4000, 41);
+    const auto v = radical_voronoi_pairs(big, pts, std::vector<double>(pts.size(), 0.1));
+    EXPECT_NEAR(2.0 * v.size() / pts.size(), 2.0 + 48.0 * M_PI * M_PI / 35.0, 0.1);
+    // Radii move the faces: a tiny sphere between two large ones loses its faces to them
+    // (the power distance |x - r_i|^2 - R_i^2), so a 50:50 mixture of very unequal radii has
+    // fewer neighbours per small sphere than per large one.
+    std::vector<double> R(pts.size());
+    for (std::size_t i = 0; i < R.size(); ++i)
+        R[i] = i % 2 ? 0.6 : 0.2;
+    const auto w = radical_voronoi_pairs(big, pts, R);
+    std::vector<int> deg(pts.size(), 0);
+    for (const auto& pr : w) {
+        EXPECT_LT(pr.i, pr.j);
+        ++deg[pr.i];
+        ++deg[pr.j];
+    }
+    double small = 0.0, large = 0.0;
+    for (std::size_t i = 0; i < deg.size(); ++i)
+        (i % 2 ? large : small) += deg[i];
+    EXPECT_LT(small, 0.8 * large);
+    EXPECT_THROW(radical_voronoi_pairs(big, pts, std::vector<double>(3, 0.1)),
+                 std::invalid_argument);
 }

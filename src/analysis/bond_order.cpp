@@ -1,5 +1,7 @@
 #include "analysis/bond_order.hpp"
 
+#include "geometry/voronoi.hpp"
+
 #include <algorithm>
 
 #include <cmath>
@@ -41,10 +43,16 @@ BondOrder bond_order(const Packing& p, const BondOrderOptions& opt) {
     // Unequal spheres: a bond is a centre distance below dc times the pair's mean diameter
     // R_i + R_j (equal spheres of diameter 1: below dc itself, the paper's rule).
     const bool equal = std::all_of(p.R.begin(), p.R.end(), [&](double x) { return x == 0.5; });
-    auto pairs = pairs_within(p, equal ? opt.dc : 2.0 * p.max_radius() * opt.dc);
-    if (!equal)
-        std::erase_if(pairs,
-                      [&](const Pair& pr) { return !(pr.r < opt.dc * (p.R[pr.i] + p.R[pr.j])); });
+    std::vector<Pair> pairs;
+    if (opt.voronoi) {
+        b.dc = 0.0;
+        pairs = radical_voronoi_pairs(p.cell, p.r, p.R);
+    } else {
+        pairs = pairs_within(p, equal ? opt.dc : 2.0 * p.max_radius() * opt.dc);
+        if (!equal)
+            std::erase_if(
+                pairs, [&](const Pair& pr) { return !(pr.r < opt.dc * (p.R[pr.i] + p.R[pr.j])); });
+    }
     b.n_bonds = static_cast<int>(pairs.size());
     const std::ptrdiff_t nbonds = static_cast<std::ptrdiff_t>(pairs.size());
     // Blocks of bonds: Y_4m and Y_6m of a block on the OpenMP threads, then added up in the
@@ -171,7 +179,7 @@ BondOrder bond_order(const Packing& p, const BondOrderOptions& opt) {
     }
     b.cluster_mass_average = s1 > 0.0 ? s2 / s1 : 0.0;
 
-    if (opt.builtin_references) b.references = builtin_order_references(opt.dc);
+    if (opt.builtin_references) b.references = builtin_order_references(opt.voronoi ? 0.0 : opt.dc);
     b.references.insert(b.references.end(), opt.references.begin(), opt.references.end());
     for (const auto& ref : b.references) {
         int count = 0;

@@ -25,6 +25,9 @@ std::vector<OrderReference> builtin_order_references(double dc);
 
 struct BondOrderOptions {
     double dc = 1.4; ///< bond cut-off on the centre distance, a (unequal spheres: R_i + R_j)
+    /// Bonds are the radical Voronoi neighbours (faces of the power tessellation, voro++)
+    /// instead of the pairs closer than dc; dc is then unused (BondOrder::dc = 0).
+    bool voronoi = false;
     double crystalline_product = 0.5;       ///< |sum_m qbar6m(i) qbar6m(j)*| threshold
     int crystalline_min_bonds = 7;          ///< crystalline bonds making a crystalline sphere
     double window = 0.05;                   ///< half-width of the classification box in Q4 and Q6

@@ -217,18 +217,7 @@ json analyze(const Packing& p, const Options& opt, const TreatmentII* t2) {
         clock.done(fmt::format("g(r) and z(h), treatment {}", name));
     }
 
-    for (double dc : opt.dc) {
-        // A bond longer than half the cell would meet a sphere's own images: such a cut-off
-        // is left out (and said) in cells only a few diameters wide.
-        if (!(dc < 0.5 * p.cell.L.minCoeff())) {
-            j["order_omitted"][dc_key(dc)] = "the cut-off exceeds half the cell (L_min / 2)";
-            continue;
-        }
-        BondOrderOptions bo;
-        bo.dc = dc;
-        bo.window = opt.order_window;
-        bo.references = opt.order_references;
-        const BondOrder o = bond_order(p, bo);
+    auto order_json = [&](const BondOrder& o) {
         json jo{{"Z", o.Z},
                 {"Z_cr", o.Z_cr},
                 {"Q4_local_mean", o.Q4_local_mean},
@@ -244,8 +233,29 @@ json analyze(const Packing& p, const Options& opt, const TreatmentII* t2) {
                 {"largest_cluster", o.largest_cluster}};
         for (std::size_t k = 0; k < o.references.size(); ++k)
             jo["fractions"][o.references[k].name] = o.reference_fractions[k];
-        j["order"][dc_key(dc)] = jo;
+        return jo;
+    };
+    for (double dc : opt.dc) {
+        // A bond longer than half the cell would meet a sphere's own images: such a cut-off
+        // is left out (and said) in cells only a few diameters wide.
+        if (!(dc < 0.5 * p.cell.L.minCoeff())) {
+            j["order_omitted"][dc_key(dc)] = "the cut-off exceeds half the cell (L_min / 2)";
+            continue;
+        }
+        BondOrderOptions bo;
+        bo.dc = dc;
+        bo.window = opt.order_window;
+        bo.references = opt.order_references;
+        j["order"][dc_key(dc)] = order_json(bond_order(p, bo));
         clock.done(fmt::format("bond order, d_c = {}", dc));
+    }
+    if (opt.order_voronoi) {
+        BondOrderOptions bo;
+        bo.voronoi = true;
+        bo.window = opt.order_window;
+        bo.references = opt.order_references;
+        j["order"]["voronoi"] = order_json(bond_order(p, bo));
+        clock.done("bond order, radical Voronoi neighbours");
     }
 
     const Motifs m = contact_motifs(p, b);

@@ -19,7 +19,8 @@ struct Options {
     double rattler_tolerance = 1e-4;                  ///< forces below tol <N> do not hold a sphere
     int min_contacts = 0;                             ///< 0: 4 frictionless, 2 frictional
     std::vector<double> dc{1.1, 1.2, 1.3, 1.35, 1.4}; ///< bond cut-offs for bond order
-    std::vector<OrderReference> order_references;     ///< extra (Q4, Q6) pairs to classify
+    bool order_voronoi = false; ///< also the bond order of the radical Voronoi neighbours
+    std::vector<OrderReference> order_references; ///< extra (Q4, Q6) pairs to classify
     double order_window = 0.05;
     ForceOptions forces;
     double gr_r_max = 3.0; ///< g(r) range (clipped below L_min / 2)

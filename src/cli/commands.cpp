@@ -50,6 +50,7 @@ struct AnalyzeArgs {
     std::vector<double> dc = analysis::Options{}.dc;
     double fit_hmax = analysis::Options{}.fit_h_max;
     int threads = analysis::Options{}.threads;
+    bool voronoi = analysis::Options{}.order_voronoi;
     bool quiet = false;
     bool rigidity = false;
     bool curves = false;
@@ -311,6 +312,7 @@ int run_analyze() {
     analysis::Options opt;
     opt.rattler_tolerance = a.tolerance;
     opt.dc = a.dc;
+    opt.order_voronoi = a.voronoi;
     opt.fit_h_max = a.fit_hmax;
     opt.curves = a.curves;
     opt.divalent_list = a.divalent_list;
@@ -497,6 +499,9 @@ void add_analyze(CLI::App& app) {
                      "upper end of the z(h) power-law fit, in a (paper: 0.3 A, 0.2 B, "
                      "0.04 C, 0.05 D)")
         ->capture_default_str();
+    analyze_cmd->add_flag("--voronoi", a.voronoi,
+                          "also the bond order of the radical Voronoi neighbours (voro++), "
+                          "JSON order.voronoi");
     analyze_cmd
         ->add_option("--threads", a.threads,
                      "OpenMP threads (0: OMP_NUM_THREADS or every core); results do not depend "
