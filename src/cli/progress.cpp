@@ -24,8 +24,9 @@ void ProgressLine::operator()(const protocol::Progress& p) {
     if (p.elapsed_s - last_ < min_gap) return;
     last_ = p.elapsed_s;
     const std::string line = fmt::format(
-        "{} t={:.1f} Phi={:.5f} stress_err={:.2e} KE/n={:.2e} Fmax={:.2e}{} elapsed {} ETA {}",
-        p.stage, p.time, p.phi, p.stress_error, p.kinetic, p.max_force,
+        "{} t={:.1f} steps={} Phi={:.5f} stress_err={:.2e} KE/n={:.2e} Fmax={:.2e}{} elapsed {} "
+        "ETA {}",
+        p.stage, p.time, p.steps, p.phi, p.stress_error, p.kinetic, p.max_force,
         p.probing ? " [probe v=0]" : "", format_duration(p.elapsed_s), format_duration(p.eta_s));
     if (tty_) {
         fmt::print(stderr, "\r{:<110}", line);

@@ -279,6 +279,7 @@ RecipeResult equilibrate(const RecipeParams& params, Packing& p, const Hooks& ho
             pr.kinetic = res.report.get("kinetic").value;
             pr.max_force = res.report.get("force").value;
             pr.time = p.time;
+            pr.steps = p.progress.stage_steps;
             pr.elapsed_s = seconds_since(t0);
             double worst = 0.0;
             for (const auto& c : res.report.criteria)

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
 #include <functional>
 #include <stdexcept>
 #include <string>
@@ -57,9 +58,10 @@ struct Progress {
     double stress_error = 0.0;
     double kinetic = 0.0;
     double max_force = 0.0;
-    double time = 0.0;      ///< simulated, tau
-    double elapsed_s = 0.0; ///< wall clock
-    double eta_s = -1.0;    ///< < 0: unknown
+    double time = 0.0;       ///< simulated, tau
+    std::uint64_t steps = 0; ///< MD steps of the stage so far
+    double elapsed_s = 0.0;  ///< wall clock
+    double eta_s = -1.0;     ///< < 0: unknown
     bool probing = false;
 };
 
