@@ -330,3 +330,46 @@ TEST(ContactsFromOverlaps, CompressedFccAndASmallCell) {
     EXPECT_NEAR(s.contacts[0].h, 0.45, 1e-12); // distance 0.55 through the face
     EXPECT_NEAR((s.contacts[0].n - Vec3(-1.0, 0.0, 0.0)).norm(), 0.0, 1e-12);
 }
+
+TEST(UnequalSpheres, HertzForceOfTheReducedRadiusAndLeverArms) {
+    // Spheres of radii 0.3 and 0.7 (R* = 0.21) overlapping by h, then sheared: the normal force
+    // is Hertz's with R*, the contact point sits at R - h/2 from each centre, so the torques
+    // on the two spheres are the lever arms times the same -n x F, and the pair's angular
+    // momentum balance torque_i + torque_j + d x F = 0 holds. Relabelling i <-> j reverses F.
+    Material m;
+    m.mu = Material::infinite_mu();
+    m.zeta = 0.0;
+    const contact::Law law = contact::Law::from(m);
+    const double Ri = 0.3, Rj = 0.7, h = 2e-3;
+    const Vec3 n = Vec3(1.0, 2.0, 2.0) / 3.0;
+    auto state = [&](double a, double b, const Vec3& normal, const Vec3& v) {
+        contact::PairState s{};
+        s.d = (a + b - h) * normal;
+        s.vrel = v;
+        s.Ri = a;
+        s.Rj = b;
+        s.meff = 1.0;
+        s.sqrt_Rstar = std::sqrt(contact::Law::reduced_radius(a, b));
+        return s;
+    };
+    const Vec3 shear = Vec3(2.0, -1.0, 0.0) * 1e-5; // perpendicular to n
+    contact::History hij{}, hji{};
+    contact::evaluate(law, state(Ri, Rj, n, Vec3::Zero()), 1e-3, hij);
+    contact::evaluate(law, state(Rj, Ri, -n, Vec3::Zero()), 1e-3, hji);
+    const contact::Force f = contact::evaluate(law, state(Ri, Rj, n, shear), 1.0, hij);
+    const contact::Force g = contact::evaluate(law, state(Rj, Ri, -n, -shear), 1.0, hji);
+    const double Nh = 2.0 / 3.0 * m.Et() * std::sqrt(0.21) * h * std::sqrt(h);
+    EXPECT_NEAR(f.N_elastic, Nh, 1e-12 * Nh);
+    EXPECT_NEAR(f.F.dot(n), Nh, 1e-9 * Nh);
+    const Vec3 T = f.F - f.F.dot(n) * n;
+    ASSERT_GT(T.norm(), 1e-3 * Nh); // the shear loaded the tangential spring
+    const double ai = contact::lever_arm(Ri, h), aj = contact::lever_arm(Rj, h);
+    const Vec3 nxF = n.cross(f.F);
+    EXPECT_NEAR((f.torque_i + ai * nxF).norm(), 0.0, 1e-12 * Nh);
+    EXPECT_NEAR((f.torque_j + aj * nxF).norm(), 0.0, 1e-12 * Nh);
+    const Vec3 d = (Ri + Rj - h) * n;
+    EXPECT_NEAR((f.torque_i + f.torque_j + d.cross(f.F)).norm(), 0.0, 1e-12 * Nh);
+    EXPECT_NEAR((g.F + f.F).norm(), 0.0, 1e-12 * Nh);
+    EXPECT_NEAR((g.torque_i - f.torque_j).norm(), 0.0, 1e-12 * Nh);
+    EXPECT_NEAR((g.torque_j - f.torque_i).norm(), 0.0, 1e-12 * Nh);
+}
