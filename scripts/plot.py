@@ -97,6 +97,33 @@ def main(argv):
     ax.legend(fontsize="small")
     save(fig, "g_r.png")
 
+    # Partial g_ab(r) of a mixture (2-4 radii), treatment I, one panel per sample: log axis so
+    # that the contact peaks (tens) and the tail (about 1) are both read.
+    mixed = [s for s in samples if "species" in s["pair_correlation"].get("I", {})]
+    for k, s in enumerate(mixed):
+        g = s["pair_correlation"]["I"]
+        sp = g["species"]
+        fig, ax = plt.subplots(figsize=(6, 4))
+        styles = [("tab:blue", "-"), ("tab:orange", "--"), ("tab:green", "-."),
+                  ("tab:red", ":"), ("tab:purple", "-"), ("tab:brown", "--"),
+                  ("tab:pink", "-."), ("tab:gray", ":"), ("tab:olive", "-"), ("tab:cyan", "--")]
+        for q, part in enumerate(sp["partials"]):
+            ra, rb = sp["radii"][part["a"]], sp["radii"][part["b"]]
+            vals = [(r, v) for r, v in zip(g["r"], part["g"]) if v > 0]
+            if not vals:
+                continue
+            colour, ls = styles[q % len(styles)]
+            ax.plot([r for r, _ in vals], [v for _, v in vals], ls, color=colour, lw=1,
+                    label="d = %.3g with d = %.3g" % (2 * ra, 2 * rb))
+        ax.axhline(1.0, color="grey", lw=0.5)
+        ax.set_yscale("log")
+        ax.set_xlabel("r / a (a: number-mean diameter)")
+        ax.set_ylabel("g_ab(r)")
+        lab = label_of(s, k, len(mixed))
+        ax.set_title("partial pair correlations" + (" (%s)" % lab if lab else ""))
+        ax.legend(fontsize="small")
+        save(fig, "g_r_species.png" if len(mixed) == 1 else "g_r_species_%d.png" % (k + 1))
+
     # z(h): coordination counting gaps below h, with the fitted power law.
     fig, ax = plt.subplots(figsize=(6, 4))
     for k, s in enumerate(samples):
