@@ -367,7 +367,15 @@ int run_analyze() {
         nlohmann::json r = analysis::analyze(p, o, t2 ? &*t2 : nullptr);
         r["file"] = f;
         r["equilibrium"] = equilibrium_json(p);
-        if (a.rigidity) r.update(rigidity::rigidity_json(p));
+        if (a.rigidity) {
+            rigidity::Options ro;
+            if (!a.quiet)
+                ro.progress = [f](const std::string& step, double sec) {
+                    if (sec >= 1.0)
+                        fmt::print(stderr, "analyze {}: rigidity, {}: {:.1f} s\n", f, step, sec);
+                };
+            r.update(rigidity::rigidity_json(p, ro));
+        }
         if (!a.json) fmt::print("{}:\n{}", f, text_summary(r));
         reports.push_back(std::move(r));
     }

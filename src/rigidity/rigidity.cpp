@@ -49,8 +49,14 @@ Report analyze(const Packing& p, const Options& o) {
     r.z0 = 4.0 * one_x0 - 2.0 * r.x2 / 3.0;
     r.Nf_star = (r.frictional ? 6.0 : 3.0) * r.n_backbone + 3.0;
 
+    auto t_step = std::chrono::steady_clock::now();
+    auto step_done = [&](const char* step) {
+        if (o.progress) o.progress(step, seconds_since(t_step));
+        t_step = std::chrono::steady_clock::now();
+    };
     const Framework fb = backbone_framework(p, b);
     r.backbone = count_framework(p, fb, o);
+    step_done("backbone rank and mechanisms");
     if (r.frictional) {
         r.h_predicted = 1.5 * r.n_backbone * (r.z_double_star - 4.0);
         // Integer form of (3/2) n_b (z** - 4) = 3 N_c - 6 n_b + x2 n: no rounding in the test.
@@ -78,6 +84,7 @@ Report analyze(const Packing& p, const Options& o) {
     if (o.whole_packing) {
         r.whole = count_framework(p, whole_framework(p), o);
         r.has_whole = true;
+        step_done("whole-packing rank");
     }
     if (o.stability && fb.n_free > 0) {
         const auto t0 = std::chrono::steady_clock::now();
@@ -91,6 +98,7 @@ Report analyze(const Packing& p, const Options& o) {
         r.K1K2 = stability(fb, Ks, r.backbone.geometric, o.pivot_tolerance);
         r.has_stability = true;
         r.stiffness_seconds = seconds_since(t0);
+        step_done("stiffness and stability (Cholesky)");
     }
     return r;
 }

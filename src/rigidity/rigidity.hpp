@@ -8,6 +8,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <functional>
+#include <string>
+
 namespace granpack::rigidity {
 
 struct Options {
@@ -17,6 +20,9 @@ struct Options {
     double pivot_tolerance = 1e-12;  ///< positive definite: min pivot > this x max diagonal
     bool whole_packing = true;       ///< also rank the whole packing (rattlers included)
     bool stability = true;           ///< Cholesky of K1 and K1 + sym(K2) on the backbone
+    /// Called after each step of analyze() (backbone rank, whole-packing rank, stability) with
+    /// its wall time in seconds: large packings take minutes (docs/PERFORMANCE.md, "Scale").
+    std::function<void(const std::string& step, double seconds)> progress;
 };
 
 /// Counts of one framework. k = N_f - rank G, h = rows - rank G from one SPQR rank;
