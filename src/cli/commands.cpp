@@ -230,6 +230,7 @@ int run_prepare() {
                p.steps - steps0, p.time, format_duration(wall));
     analysis::Options ao;
     ao.curves = false;
+    ao.threads = std::max(1, params.threads); // the run's own threads
     nlohmann::json report = analysis::analyze(p, ao);
     report["equilibrium"] = equilibrium_json(p);
     fmt::print("{}", text_summary(report));

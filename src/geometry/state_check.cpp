@@ -60,6 +60,8 @@ GeometryCheck check_geometry(const Packing& p) {
         bool stored;
     };
     std::unordered_map<std::uint64_t, Touch> touching;
+    const bool keep = !p.contacts.empty();
+    if (keep) touching.reserve(p.contacts.size() + p.contacts.size() / 4);
     const double rc = 2.0 * p.max_radius();
     const std::size_t cap = 50 * std::max<std::size_t>(n, 1);
     try {
@@ -74,6 +76,7 @@ GeometryCheck check_geometry(const Packing& p) {
                 g.worst_i = i;
                 g.worst_j = j;
             }
+            if (!keep) return; // no stored contacts to compare with (text imports)
             const Vec3 nrm = dist > 0.0 ? Vec3(d / dist) : Vec3(Vec3::Zero());
             touching.emplace(key(i, j), Touch{h, nrm, false});
         });
