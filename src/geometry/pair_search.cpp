@@ -2,8 +2,6 @@
 // kernels on them (periodic pair search, bond orientation). It may call nothing else.
 #include "geometry/pair_search.hpp"
 
-#include <omp.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -81,35 +79,16 @@ std::vector<Pair> pairs_within(const Cell& cell, const std::vector<Vec3>& r, dou
                                     " a must lie in (0, L_min/2 = " + std::to_string(0.5 * Lmin) +
                                     ")");
     const PairRows rows(cell, r, rcut);
-    const int n = rows.size();
-    // Each thread takes one contiguous range of rows (schedule(static) hands the ranges out in
-    // thread order), sorts each row by j and appends it; the ranges concatenated in thread
-    // order are the pairs sorted by (i, j), whatever the thread count.
-    std::vector<std::vector<Pair>> part(static_cast<std::size_t>(omp_get_max_threads()));
-#pragma omp parallel
-    {
-        std::vector<Pair>& mine = part[static_cast<std::size_t>(omp_get_thread_num())];
-        // Room for the expected count (half a sphere of radius rcut per row, at the mean
-        // density, plus 10 %), so that a large packing's list is not copied as it grows.
-        const double per_row = 2.0 / 3.0 * M_PI * rcut * rcut * rcut * n / cell.volume();
-        mine.reserve(static_cast<std::size_t>(
-            std::min(1.1 * per_row * n / omp_get_num_threads() + 64.0, 0.5 * n * (n - 1.0) + 1)));
-#pragma omp for schedule(static)
-        for (int i = 0; i < n; ++i) {
-            const std::size_t first = mine.size();
-            rows.row(i, [&](int j, const Vec3& d) {
-                mine.push_back(Pair{i, j, d, std::sqrt(d.squaredNorm())});
-            });
-            std::sort(mine.begin() + static_cast<std::ptrdiff_t>(first), mine.end(),
-                      [](const Pair& a, const Pair& b) { return a.j < b.j; });
-        }
-    }
-    std::vector<Pair> out = std::move(part[0]);
-    for (std::size_t t = 1; t < part.size(); ++t) {
-        out.insert(out.end(), part[t].begin(), part[t].end());
-        std::vector<Pair>().swap(part[t]);
-    }
-    return out;
+    // Room for the expected count (half a sphere of radius rcut per row at the mean density,
+    // plus 10 %), so that a large packing's list is not copied as it grows.
+    const double n = rows.size();
+    const double expected = 2.0 / 3.0 * M_PI * rcut * rcut * rcut * n / cell.volume() * n;
+    return sorted_rows<Pair>(
+        rows,
+        [](int i, int j, const Vec3& d, std::vector<Pair>& out) {
+            out.push_back(Pair{i, j, d, std::sqrt(d.squaredNorm())});
+        },
+        std::min(1.1 * expected + 64.0, 0.5 * n * (n - 1.0) + 1.0));
 }
 
 } // namespace granpack

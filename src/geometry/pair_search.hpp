@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include <omp.h>
+
 namespace granpack {
 
 /// A pair of spheres i < j whose centres lie closer than a cut-off (nearest image).
@@ -151,6 +153,35 @@ class PairRows {
     std::vector<int> item_;    ///< sphere indices bin by bin, ascending within a bin
     std::vector<Vec3> sorted_; ///< s_ in item_ order
 };
+
+/// Items made from every row of `rows` on the OpenMP threads, in (i, j) order whatever the
+/// thread count: make(i, j, d, out) appends zero or more items (with a member j) for the pair;
+/// each thread takes one contiguous range of rows (schedule(static) hands them out in thread
+/// order) and sorts each row by j, so the ranges concatenated are sorted. `reserve` is a guess
+/// of the items per thread. The one ordered parallel walk: pairs_within, contacts from overlaps.
+template <class T, class F>
+std::vector<T> sorted_rows(const PairRows& rows, F&& make, double reserve = 0.0) {
+    const int n = rows.size();
+    std::vector<std::vector<T>> part(static_cast<std::size_t>(omp_get_max_threads()));
+#pragma omp parallel
+    {
+        std::vector<T>& mine = part[static_cast<std::size_t>(omp_get_thread_num())];
+        if (reserve > 0.0) mine.reserve(static_cast<std::size_t>(reserve / omp_get_num_threads()));
+#pragma omp for schedule(static)
+        for (int i = 0; i < n; ++i) {
+            const std::size_t first = mine.size();
+            rows.row(i, [&](int j, const Vec3& d) { make(i, j, d, mine); });
+            std::sort(mine.begin() + static_cast<std::ptrdiff_t>(first), mine.end(),
+                      [](const T& a, const T& b) { return a.j < b.j; });
+        }
+    }
+    std::vector<T> out = std::move(part[0]);
+    for (std::size_t t = 1; t < part.size(); ++t) {
+        out.insert(out.end(), part[t].begin(), part[t].end());
+        std::vector<T>().swap(part[t]);
+    }
+    return out;
+}
 
 /// All pairs i < j with centre distance below `rcut` (a), sorted by (i, j), so that sums over
 /// pairs do not depend on the binning. Requires rcut < min(L_a)/2, where the nearest image
