@@ -2,9 +2,11 @@
 // It calls geometry/, md/, neighbor/ and io/ (to cache the dense packing between runs).
 //
 //   bench_md                      Google Benchmark cases (dense packing cached in $TMPDIR)
-//   bench_md iso-compress N WARM STEPS THREADS SKIN
+//   bench_md iso-compress N WARM STEPS THREADS SKIN [ORDER]
 //                                 the system of shared/bench/lammps_iso_compress.in, timed
-//                                 like `granpack bench iso-compress`
+//                                 like `granpack bench iso-compress`; ORDER 1 or 2 renumbers
+//                                 the spheres before the timed phase (1 shuffled, as after a
+//                                 melt; 2 along a Morton curve; see renumbered())
 #include "geometry/lattice.hpp"
 #include "io/packing_file.hpp"
 #include "md/engine.hpp"
@@ -12,6 +14,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -62,16 +65,74 @@ const Packing& dense_packing() {
     return p;
 }
 
-/// Whole steps (drift, list check, forces, kick, cell) on the dense packing.
+/// Whole steps (drift, list check, forces, kick, cell) on the dense packing. Ten steps per
+/// iteration: a run of steps is one parallel region when threads > 1.
 void BM_DenseStep(benchmark::State& state) {
     Packing p = dense_packing();
     md::Engine e(p, peer_options(static_cast<int>(state.range(0)), 0.1));
+    for (auto _ : state)
+        e.run(10);
+    state.counters["atom-steps/s"] = benchmark::Counter(
+        10.0 * static_cast<double>(p.size()), benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_DenseStep)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)->UseRealTime();
+
+/// The dense packing with its spheres renumbered: `order` 0 keeps the lattice-derived numbers,
+/// 1 shuffles them (as after a melt: neighbours in space are far apart in memory), 2 sorts them
+/// along a Morton curve of cells of one diameter.
+Packing renumbered(const Packing& q, int order) {
+    const int n = static_cast<int>(q.size());
+    std::vector<int> perm(n);
+    for (int i = 0; i < n; ++i)
+        perm[i] = i;
+    if (order == 1) {
+        std::uint64_t s = 12345;
+        for (int i = n - 1; i > 0; --i) {
+            s = s * 6364136223846793005ull + 1442695040888963407ull;
+            std::swap(perm[i],
+                      perm[static_cast<int>((s >> 33) % static_cast<std::uint64_t>(i + 1))]);
+        }
+    } else if (order == 2) {
+        auto key = [&](int i) {
+            std::uint64_t k = 0;
+            std::uint32_t c[3];
+            for (int a = 0; a < 3; ++a)
+                c[a] = static_cast<std::uint32_t>(q.r[i][a] / q.cell.L[a] * 1024.0) & 1023u;
+            for (int b = 9; b >= 0; --b)
+                for (int a = 0; a < 3; ++a)
+                    k = (k << 1) | ((c[a] >> b) & 1u);
+            return k;
+        };
+        std::vector<std::uint64_t> keys(n);
+        for (int i = 0; i < n; ++i)
+            keys[i] = key(i);
+        std::sort(perm.begin(), perm.end(), [&](int x, int y) { return keys[x] < keys[y]; });
+    }
+    Packing p = q;
+    std::vector<int> inv(n);
+    for (int i = 0; i < n; ++i) {
+        p.r[i] = q.r[perm[i]];
+        p.v[i] = q.v[perm[i]];
+        p.omega[i] = q.omega[perm[i]];
+        p.R[i] = q.R[perm[i]];
+        inv[perm[i]] = i;
+    }
+    for (auto& c : p.contacts) {
+        c.i = inv[c.i];
+        c.j = inv[c.j];
+    }
+    return p;
+}
+
+void BM_DenseStepOrder(benchmark::State& state) {
+    Packing p = renumbered(dense_packing(), static_cast<int>(state.range(0)));
+    md::Engine e(p, peer_options(1, 0.1));
     for (auto _ : state)
         e.step();
     state.counters["atom-steps/s"] = benchmark::Counter(
         static_cast<double>(p.size()), benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_DenseStep)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_DenseStepOrder)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 /// The Verlet list built from scratch on the dense packing (cell lists, sort, history merge).
 void BM_VerletBuild(benchmark::State& state) {
@@ -108,9 +169,16 @@ int iso_compress(int argc, char** argv) {
     const long steps = argc > 4 ? std::atol(argv[4]) : 20000;
     const int threads = argc > 5 ? std::atoi(argv[5]) : 1;
     const double skin = argc > 6 ? std::atof(argv[6]) : 0.1;
+    const int order = argc > 7 ? std::atoi(argv[7]) : 0;
     Packing p = peer_gas(n);
+    if (order != 0) { // renumber the packing at the start of the timed phase
+        md::Engine warmup(p, peer_options(threads, skin));
+        warmup.run(warm);
+        warmup.sync_contacts();
+        p = renumbered(p, order);
+    }
     md::Engine e(p, peer_options(threads, skin));
-    e.run(warm);
+    if (order == 0) e.run(warm);
     const int builds0 = e.neighbours().builds();
     const auto t0 = std::chrono::steady_clock::now();
     const double c0 = process_cpu_seconds();

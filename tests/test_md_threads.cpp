@@ -1,19 +1,42 @@
 // Determinism of the force loop with threads: the same bits for 1, 2 and 3 threads (different
-// partitions of the rows, per-pair storage and gathers instead of the one-thread scatter), on a
-// frictional gas compressed under stress control until it jams, with neighbour rebuilds, and
-// with equal and unequal radii (the lane kernel's inputs differ: m_eff and sqrt(R*) per pair).
+// partitions of the rows, direct and deferred halves of the pair forces instead of the one-thread
+// scatter), on a frictional gas compressed under stress control until it jams, with neighbour
+// rebuilds, with equal and unequal radii (the lane kernel's inputs differ: m_eff and sqrt(R*)
+// per pair), with the lattice's numbering and a shuffled one, and with frozen spheres and
+// external forces (treatment II's modes).
 #include "geometry/lattice.hpp"
 #include "md/engine.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <random>
 
 using namespace granpack;
 
 namespace {
 
-Packing gas(bool polydisperse) {
+/// The lattice's numbering follows space, so a thread's rows touch few spheres of another
+/// thread; shuffled, as after a melt, nearly every sphere has pairs in two threads' rows and
+/// the deferred halves (engine.hpp) carry most of the sums.
+Packing shuffled(const Packing& q, std::uint64_t seed) {
+    const std::size_t n = q.size();
+    std::vector<std::size_t> perm(n);
+    for (std::size_t i = 0; i < n; ++i)
+        perm[i] = i;
+    std::shuffle(perm.begin(), perm.end(), std::mt19937_64(seed));
+    Packing p = q;
+    for (std::size_t i = 0; i < n; ++i) {
+        p.r[i] = q.r[perm[i]];
+        p.v[i] = q.v[perm[i]];
+        p.omega[i] = q.omega[perm[i]];
+        p.R[i] = q.R[perm[i]];
+    }
+    return p;
+}
+
+Packing gas(bool polydisperse, bool shuffle = false) {
     Packing p = fcc_lattice(5, 0.6, 1.0, 4928459); // 500 spheres
     p.material.kappa = 39000.0;
     p.material.nu = 0.3;
@@ -25,7 +48,7 @@ Packing gas(bool polydisperse) {
         for (double& R : p.R)
             R *= u(g);
     }
-    return p;
+    return shuffle ? shuffled(p, 11) : p;
 }
 
 struct Result {
@@ -34,12 +57,22 @@ struct Result {
     double pressure = 0.0;
 };
 
-Result simulate(bool polydisperse, int threads) {
-    Result out{gas(polydisperse)};
+Result simulate(bool polydisperse, int threads, bool shuffle = false, bool frozen = false) {
+    Result out{gas(polydisperse, shuffle)};
     md::Options o;
     o.threads = threads;
-    md::Engine e(out.p, o);
-    e.run(3000);
+    md::Modes modes;
+    if (frozen) { // treatment II's modes: every 7th sphere fixed, the others pushed
+        modes.frozen.assign(out.p.size(), 0);
+        modes.external_force.assign(out.p.size(), Vec3(0.01, -0.02, 0.005));
+        for (std::size_t i = 0; i < out.p.size(); i += 7)
+            modes.frozen[i] = 1;
+    }
+    md::Engine e(out.p, o, modes);
+    // Runs of different lengths and single steps: each run is one parallel region.
+    e.run(1000);
+    e.step();
+    e.run(1999);
     e.sync_contacts();
     out.builds = e.neighbours().builds();
     out.pressure = e.last_stress().pressure();
@@ -49,14 +82,15 @@ Result simulate(bool polydisperse, int threads) {
 } // namespace
 
 TEST(Threads, OneTwoAndThreeThreadsGiveTheSameBits) {
-    for (bool poly : {false, true}) {
-        const Result one = simulate(poly, 1);
+    for (int c = 0; c < 4; ++c) {
+        const bool poly = c == 1, shuffle = c >= 2, frozen = c == 3;
+        const Result one = simulate(poly, 1, shuffle, frozen);
         ASSERT_GT(one.p.contacts.size(), 200u)
             << "the test needs a contact network, got " << one.p.contacts.size();
         ASSERT_GT(one.builds, 1) << "the test needs neighbour rebuilds";
         for (int threads : {2, 3}) {
-            const Result t = simulate(poly, threads);
-            EXPECT_EQ(t.pressure, one.pressure) << threads << " threads, poly " << poly;
+            const Result t = simulate(poly, threads, shuffle, frozen);
+            EXPECT_EQ(t.pressure, one.pressure) << threads << " threads, case " << c;
             EXPECT_EQ(t.p.cell.L, one.p.cell.L);
             ASSERT_EQ(t.p.contacts.size(), one.p.contacts.size());
             for (std::size_t i = 0; i < one.p.size(); ++i) {
@@ -64,8 +98,8 @@ TEST(Threads, OneTwoAndThreeThreadsGiveTheSameBits) {
                 ASSERT_EQ(t.p.v[i], one.p.v[i]) << "sphere " << i;
                 ASSERT_EQ(t.p.omega[i], one.p.omega[i]) << "sphere " << i;
             }
-            for (std::size_t c = 0; c < one.p.contacts.size(); ++c)
-                ASSERT_EQ(t.p.contacts[c].T, one.p.contacts[c].T) << "contact " << c;
+            for (std::size_t k = 0; k < one.p.contacts.size(); ++k)
+                ASSERT_EQ(t.p.contacts[k].T, one.p.contacts[k].T) << "contact " << k;
         }
     }
 }

@@ -6,6 +6,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <exception>
 #include <stdexcept>
 #include <utility>
 
@@ -91,6 +94,7 @@ void Engine::after_build() {
         pair_Qj_.resize(np);
     }
     partition();
+    if (opt_.threads > 1) assign_writers();
     for (std::size_t t = 0; t < touching_.size(); ++t) {
         const int kb = list_.start[bounds_[t]], ke = list_.start[bounds_[t + 1]];
         auto& b = touching_[t];
@@ -116,6 +120,49 @@ void Engine::partition() {
         if (list_.start[i] >= total * t / nt) bounds_[t++] = i;
 }
 
+void Engine::assign_writers() {
+    const int n = static_cast<int>(p_.size());
+    const int nt = std::max(1, opt_.threads);
+    std::vector<int> owner(n);
+    for (int t = 0; t < nt; ++t)
+        std::fill(owner.begin() + bounds_[t], owner.begin() + bounds_[t + 1], t);
+    // The writer of s: the owner of the lowest row with a pair of s (its in-list ascends in i).
+    std::vector<int> writer(n);
+    defer_begin_.resize(n);
+    own_row_deferred_.resize(n);
+    for (int s = 0; s < n; ++s) {
+        const int u0 = list_.in_start[s], u1 = list_.in_start[s + 1];
+        const int w = owner[u0 < u1 ? pair_row_[list_.in_pair[u0]] : s];
+        writer[s] = w;
+        int u = u0;
+        while (u < u1 && owner[pair_row_[list_.in_pair[u]]] == w)
+            ++u;
+        defer_begin_[s] = u;
+        own_row_deferred_[s] = owner[s] != w;
+    }
+    // Spheres whose writer is not their owner: the writer sums its halves in a block of its
+    // own at the end of force_ (three cache lines of padding between threads), so that no
+    // thread writes the owner's cache lines during the pair pass; the owner starts from it.
+    slot_.resize(n);
+    halo_begin_.assign(nt + 1, 0);
+    int h = n;
+    for (int t = 0; t < nt; ++t) {
+        h += 8;
+        halo_begin_[t] = h;
+        for (int s = 0; s < n; ++s)
+            if (writer[s] == t) slot_[s] = owner[s] == t ? s : h++;
+    }
+    halo_begin_[nt] = h;
+    force_.resize(h + 8);
+    torque_.resize(h + 8);
+    const std::size_t np = list_.pairs();
+    defer_.resize(np);
+    for (std::size_t k = 0; k < np; ++k) {
+        const int i = pair_row_[k], j = list_.nbr[k], t = owner[i];
+        defer_[k] = static_cast<unsigned char>((writer[i] != t ? 1 : 0) | (writer[j] != t ? 2 : 0));
+    }
+}
+
 void Engine::find_touching(int i0, int i1, Touching& buf) {
     const Vec3 L = p_.cell.L, half = 0.5 * L;
     const Vec3* r = p_.r.data();
@@ -134,12 +181,6 @@ void Engine::find_touching(int i0, int i1, Touching& buf) {
 #if defined(__x86_64__)
     if (isa_ == contact::Isa::avx512 && fz == nullptr) {
         // 8 pairs per instruction, the same touching set and branch vectors (touching.hpp).
-        if (store) { // pairs that do not touch add +0 in the gather
-            const int kb = start[i0], ke = start[i1];
-            std::fill(pair_F_.begin() + kb, pair_F_.begin() + ke, Vec3::Zero());
-            std::fill(pair_Qi_.begin() + kb, pair_Qi_.begin() + ke, Vec3::Zero());
-            std::fill(pair_Qj_.begin() + kb, pair_Qj_.begin() + ke, Vec3::Zero());
-        }
         touching_detail::Input in{reinterpret_cast<const double*>(p_.r.data()),
                                   R,
                                   mono_ ? R[0] + R[0] : 0.0,
@@ -188,7 +229,7 @@ void Engine::find_touching(int i0, int i1, Touching& buf) {
                 list_.hist[k] = contact::History{};
                 active[k] = 0;
             }
-            if (store && (!touching | both_frozen)) { // the gather adds +0: as skipping
+            if (store && touching && both_frozen) { // kept active: the owner adds +0
                 pair_F_[k].setZero();
                 pair_Qi_[k].setZero();
                 pair_Qj_[k].setZero();
@@ -278,10 +319,21 @@ void Engine::contact_pass(Touching& buf) {
                 force_[j] += F;
                 torque_[i] += Qi;
                 torque_[j] += Qj;
-            } else {
-                pair_F_[k] = F;
-                pair_Qi_[k] = Qi;
-                pair_Qj_[k] = Qj;
+            } else { // threads: engine.hpp, defer_
+                const unsigned d = defer_[k];
+                if ((d & 1u) == 0) {
+                    force_[slot_[i]] -= F;
+                    torque_[slot_[i]] += Qi;
+                }
+                if ((d & 2u) == 0) {
+                    force_[slot_[j]] += F;
+                    torque_[slot_[j]] += Qj;
+                }
+                if (d != 0) {
+                    pair_F_[k] = F;
+                    pair_Qi_[k] = Qi;
+                    pair_Qj_[k] = Qj;
+                }
             }
             W.noalias() += F * Vec3(cdx[m], cdy[m], cdz[m]).transpose();
         }
@@ -289,27 +341,48 @@ void Engine::contact_pass(Touching& buf) {
     if (count > 0) virial_blocks_[block] = W;
 }
 
-void Engine::gather(int s0, int s1) {
-    // The order of a single-thread scatter: first the pairs where s is j (ascending i, i.e.
-    // ascending list index), then s's own row.
+namespace {
+/// x where `on`, +0 otherwise, by masking the bits (a stale slot is never read as a number).
+inline Vec3 masked(const Vec3& x, unsigned char on) {
+    const std::uint64_t m = 0 - static_cast<std::uint64_t>(on != 0);
+    Vec3 out;
+    for (int a = 0; a < 3; ++a) {
+        std::uint64_t b = 0;
+        std::memcpy(&b, &x[a], sizeof b);
+        b &= m;
+        std::memcpy(&out[a], &b, sizeof b);
+    }
+    return out;
+}
+} // namespace
+
+void Engine::add_deferred(int s0, int s1) {
+    // After the barrier that ends the pair pass: the halves other threads stored, in the order
+    // a single-thread scatter adds them (in-list by ascending i, then the own row). A pair not
+    // evaluated this step (active_ 0) adds +0, which leaves a sum started from +0 unchanged.
+    const unsigned char* active = active_.data();
     for (int s = s0; s < s1; ++s) {
-        Vec3 F = Vec3::Zero(), Q = Vec3::Zero();
-        for (int u = list_.in_start[s]; u < list_.in_start[s + 1]; ++u) {
+        const int u1 = list_.in_start[s + 1];
+        const bool own = own_row_deferred_[s] != 0;
+        if (defer_begin_[s] == u1 && !own) continue;
+        Vec3 F = force_[slot_[s]], Q = torque_[slot_[s]]; // the writer's sum
+        for (int u = defer_begin_[s]; u < u1; ++u) {
             const int k = list_.in_pair[u];
-            F += pair_F_[k];
-            Q += pair_Qj_[k];
+            F += masked(pair_F_[k], active[k]);
+            Q += masked(pair_Qj_[k], active[k]);
         }
-        for (int k = list_.start[s]; k < list_.start[s + 1]; ++k) {
-            F -= pair_F_[k];
-            Q += pair_Qi_[k];
-        }
+        if (own)
+            for (int k = list_.start[s]; k < list_.start[s + 1]; ++k) {
+                F -= masked(pair_F_[k], active[k]);
+                Q += masked(pair_Qi_[k], active[k]);
+            }
         force_[s] = F;
         torque_[s] = Q;
     }
 }
 
 void Engine::compute_forces() {
-    // One thread; step_threads() runs the same passes inside its parallel region.
+    // One thread; run_threads() runs the same passes inside its parallel region.
     for (auto& b : virial_blocks_)
         b.setZero();
     std::fill(force_.begin(), force_.end(), Vec3::Zero());
@@ -369,7 +442,7 @@ void Engine::kick(int i0, int i1, Eigen::Matrix3d& mvv) {
         if (has_frozen && frozen[i]) {
             p_.v[i].setZero();
             p_.omega[i].setZero();
-            if constexpr (PerSphere) mvv_sphere_[i].setZero();
+            if constexpr (PerSphere) vmid_sphere_[i].setZero(); // adds +0: as skipping
             continue;
         }
         Vec3 F = force_[i];
@@ -378,7 +451,8 @@ void Engine::kick(int i0, int i1, Eigen::Matrix3d& mvv) {
         p_.omega[i] += dt_over_I_[i] * torque_[i];
         const Vec3 vmid = 0.5 * (vold + p_.v[i]);
         if constexpr (PerSphere)
-            mvv_sphere_[i].noalias() = m * vmid * vmid.transpose();
+            vmid_sphere_[i] = vmid; // thread 0 forms m v v^T in sphere order
+
         else
             mvv.noalias() += m * vmid * vmid.transpose();
     }
@@ -404,11 +478,16 @@ void Engine::finish_step(const Eigen::Matrix3d& mvv) {
     ++p_.steps;
 }
 
-void Engine::step() {
+void Engine::run(long steps) {
     if (opt_.threads > 1) {
-        step_threads();
+        run_threads(steps);
         return;
     }
+    for (long s = 0; s < steps; ++s)
+        step_one();
+}
+
+void Engine::step_one() {
     const int n = static_cast<int>(p_.size());
     const Vec3 ratio = drift_cell();
     drift(0, n, ratio);
@@ -422,46 +501,86 @@ void Engine::step() {
     finish_step(mvv);
 }
 
-void Engine::step_threads() {
-    // One parallel region per step. Each thread drifts, tests and kicks the spheres of its own
-    // rows (bounds_), so a sphere's data stay in one core's caches; the pair pass stores each
-    // pair's force at its list index and each sphere gathers its sum in the single-thread
-    // order; m v v^T is stored per sphere and summed in sphere order. Every floating-point
-    // operation is the one of step(), in the same order: the same bits for any thread count.
+void Engine::run_threads(long steps) {
+    // One parallel region for all the steps. Each thread drifts, tests and kicks the spheres of
+    // its own rows (bounds_) and runs the pair passes of those rows; the writers add straight
+    // into their slots, the owners add the deferred halves after a barrier (engine.hpp). Thread
+    // 0 sums m v v^T in sphere order (its own spheres as it kicks them, then the others' from
+    // their stored mid-step velocities) and updates the cell. Every floating-point operation is the
+    // one of step_one(), in the same order: the same bits for any thread count. Four barriers per
+    // step: after the drift (the rebuild decision), after the pair pass, after the kick, after the
+    // cell.
+    if (steps <= 0) return;
     const int n = static_cast<int>(p_.size());
     const int nt = opt_.threads;
-    const Vec3 ratio = drift_cell();
-    for (auto& b : virial_blocks_)
-        b.setZero();
-    mvv_sphere_.resize(n);
+    vmid_sphere_.resize(n);
     over_.assign(nt, 0);
+    Vec3 ratio = drift_cell();
+    std::exception_ptr error;
+    bool stop = false;
+    Eigen::Matrix3d mvv = Eigen::Matrix3d::Zero();
 #pragma omp parallel num_threads(nt)
     {
         const int t = omp_get_thread_num();
-        drift(bounds_[t], bounds_[t + 1], ratio);
-        over_[t] = list_.needs_rebuild(p_.cell, p_.r, bounds_[t], bounds_[t + 1]);
-#pragma omp barrier
-#pragma omp single
-        {
-            if (std::any_of(over_.begin(), over_.end(), [](char c) { return c != 0; })) {
-                list_.build(p_.cell, p_.r, p_.R, opt_.skin);
-                after_build();
+        for (long s = 0; s < steps; ++s) {
+            {
+                const int a = bounds_[t], b = bounds_[t + 1];
+                drift(a, b, ratio);
+                over_[t] = list_.needs_rebuild(p_.cell, p_.r, a, b);
             }
-        } // implicit barrier: bounds_ may have changed
-        find_touching(bounds_[t], bounds_[t + 1], touching_[t]);
-        contact_pass<false>(touching_[t]);
 #pragma omp barrier
-        Eigen::Matrix3d unused;
-        gather(bounds_[t], bounds_[t + 1]);
-        kick<true>(bounds_[t], bounds_[t + 1], unused);
+            if (std::any_of(over_.begin(), over_.end(), [](char c) { return c != 0; })) {
+#pragma omp single
+                {
+                    try {
+                        list_.build(p_.cell, p_.r, p_.R, opt_.skin);
+                        after_build();
+                    } catch (...) {
+                        error = std::current_exception();
+                        stop = true;
+                    }
+                } // implicit barrier: bounds_ may have changed
+            }
+            if (stop) break; // every thread reads it after the same barrier
+            // Each thread zeroes what only it writes in the pair pass (the slots of the spheres
+            // it writes, engine.hpp; its virial blocks), after the rebuild that may move them.
+            const int a = bounds_[t], b = bounds_[t + 1];
+            std::fill(force_.begin() + a, force_.begin() + b, Vec3::Zero());
+            std::fill(torque_.begin() + a, torque_.begin() + b, Vec3::Zero());
+            const int h0 = halo_begin_[t];
+            const int h1 = t + 1 < nt ? halo_begin_[t + 1] - 8 : halo_begin_[nt];
+            std::fill(force_.begin() + h0, force_.begin() + h1, Vec3::Zero());
+            std::fill(torque_.begin() + h0, torque_.begin() + h1, Vec3::Zero());
+            for (int blk = a / kVirialBlock; blk < (b + kVirialBlock - 1) / kVirialBlock; ++blk)
+                virial_blocks_[blk].setZero();
+            find_touching(a, b, touching_[t]);
+            contact_pass<false>(touching_[t]);
+#pragma omp barrier
+            add_deferred(a, b);
+            if (t == 0) {
+                mvv.setZero();
+                kick<false>(a, b, mvv);
+            } else {
+                Eigen::Matrix3d unused;
+                kick<true>(a, b, unused);
+            }
+#pragma omp barrier
+#pragma omp master
+            {
+                for (int i = bounds_[1]; i < n; ++i) {
+                    const Vec3& vm = vmid_sphere_[i];
+                    mvv.noalias() += p_.mass(i) * vm * vm.transpose();
+                }
+                virial_.setZero();
+                for (const auto& blk : virial_blocks_)
+                    virial_ += blk;
+                finish_step(mvv);
+                if (s + 1 < steps) ratio = drift_cell();
+            }
+#pragma omp barrier
+        }
     }
-    virial_.setZero();
-    for (const auto& b : virial_blocks_)
-        virial_ += b;
-    Eigen::Matrix3d mvv = Eigen::Matrix3d::Zero();
-    for (int i = 0; i < n; ++i)
-        mvv += mvv_sphere_[i];
-    finish_step(mvv);
+    if (error) std::rethrow_exception(error);
 }
 
 void Engine::sync_contacts() {

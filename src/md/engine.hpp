@@ -8,6 +8,7 @@
 #include "neighbor/verlet.hpp"
 
 #include <limits>
+#include <span>
 #include <vector>
 
 namespace granpack::md {
@@ -66,11 +67,9 @@ class Engine {
 
     /// One time step: drift positions and cell, evaluate contact forces, kick velocities and
     /// the cell.
-    void step();
-    void run(long steps) {
-        for (long s = 0; s < steps; ++s)
-            step();
-    }
+    void step() { run(1); }
+    /// `steps` time steps. With threads > 1 they run in one parallel region.
+    void run(long steps);
 
     double dt() const { return dt_; }
     /// Stress of the last step: kinetic (mid-step velocities) + contact (viscous included).
@@ -81,7 +80,7 @@ class Engine {
     void sync_contacts();
     const VerletList& neighbours() const { return list_; }
     /// Net total force and torque on each sphere at the last evaluation.
-    const std::vector<Vec3>& force() const { return force_; }
+    std::span<const Vec3> force() const { return {force_.data(), p_.size()}; }
 
     const Modes& modes() const { return modes_; }
     /// From the next step on, sphere i does not move (its velocities are zeroed at the kick).
@@ -89,14 +88,20 @@ class Engine {
 
   private:
     void compute_forces();
-    /// The parts of a step, shared by step() and step_threads() (threads > 1).
+    /// The parts of a step, shared by step_one() and run_threads() (threads > 1).
     Vec3 drift_cell();
     void drift(int i0, int i1, const Vec3& ratio);
     template <bool PerSphere>
     void kick(int i0, int i1, Eigen::Matrix3d& mvv);
     void finish_step(const Eigen::Matrix3d& mvv);
-    void step_threads();
+    void step_one();
+    /// threads > 1: `steps` steps in one parallel region, four barriers per step.
+    void run_threads(long steps);
     void partition();
+    /// Which halves of each pair's force a thread adds straight into force_ and which wait for
+    /// the owner of the sphere (threads > 1; see defer_ below).
+    void assign_writers();
+    void add_deferred(int s0, int s1);
     void after_build();
     /// Pass 1 over the listed pairs of rows [i0, i1): nearest image and distance only;
     /// compacts the touching pairs into `buf` and forgets the history of pairs that opened.
@@ -118,7 +123,6 @@ class Engine {
     /// Virial in blocks.
     template <bool Scatter>
     void contact_pass(Touching& buf);
-    void gather(int s0, int s1);
 
     Packing& p_;
     Options opt_;
@@ -129,18 +133,30 @@ class Engine {
     double cell_mass_ = 1.0;
     VerletList list_;
     std::vector<Vec3> force_, torque_;
-    // Determinism with threads: every pair's force is stored at its list index and each
-    // sphere gathers its own sum in exactly the order a single-thread scatter adds it (pairs
-    // where it is j by ascending i, then its own row by ascending j). Results are therefore
-    // the same bits for any thread count and any partition, so a resumed run repeats an
-    // uninterrupted one whatever the list's build times or the number of threads.
+    // Determinism with threads. A single thread adds each pair's force to its two spheres in
+    // list order, so sphere s sums the pairs where it is j by ascending i, then its own row.
+    // With threads, each owns a range of rows (bounds_). The lowest thread whose rows touch s
+    // (its writer) adds its pairs of s straight into force_[s], in list order: they come first
+    // in the one-thread order. Every later contribution (pairs of higher threads' rows) is
+    // stored at its list index, and the owner of s adds those after a barrier, again in list
+    // order. Every sum is therefore the one-thread sum, operation for operation: the same bits
+    // for any thread count and any partition, so a resumed run repeats an uninterrupted one.
     std::vector<Vec3> pair_F_, pair_Qi_, pair_Qj_; ///< per listed pair (threads > 1)
-    std::vector<unsigned char> active_;            ///< per listed pair: history h != 0
-    std::vector<int> pair_row_;                    ///< per listed pair: its i
-    std::vector<Eigen::Matrix3d> mvv_sphere_;      ///< per sphere: m v v^T (threads > 1)
-    std::vector<char> over_;                       ///< per thread: its spheres need a rebuild
-    std::vector<Touching> touching_;               ///< per thread
-    std::vector<int> bounds_;                      ///< per-thread ranges of i, block aligned
+    /// Per listed pair: bit 0, the i half waits for i's owner; bit 1, the j half for j's.
+    std::vector<unsigned char> defer_;
+    /// Per sphere: the first index into list_.in_pair whose pair waits (the rest of its in-list
+    /// waits too: rows ascend), and whether its own row's halves wait.
+    std::vector<int> defer_begin_;
+    std::vector<char> own_row_deferred_;
+    /// Per sphere: where its writer sums (itself, or the writer's block past n in force_);
+    /// per thread: the first index of its block.
+    std::vector<int> slot_, halo_begin_;
+    std::vector<unsigned char> active_; ///< per listed pair: history h != 0
+    std::vector<int> pair_row_;         ///< per listed pair: its i
+    std::vector<Vec3> vmid_sphere_;     ///< per sphere: mid-step velocity (threads > 1)
+    std::vector<char> over_;            ///< per thread: its spheres need a rebuild
+    std::vector<Touching> touching_;    ///< per thread
+    std::vector<int> bounds_;           ///< per-thread ranges of i, block aligned
     /// The virial is summed per block of kVirialBlock rows (in pair order), then the blocks
     /// in order: the same bits for any thread partition aligned to blocks.
     static constexpr int kVirialBlock = 64;
