@@ -272,6 +272,33 @@ TEST(Sensitivity, RowsArePairedBySeedAndShareTheSource) {
     EXPECT_EQ(again.count("start "), 0u) << ::testing::PrintToString(again.log);
 }
 
+TEST(Sensitivity, StageFieldsAreVariedInEveryStageOfTheirKind) {
+    study::SensitivityOptions o;
+    o.recipe = "C"; // expand (lambda 1.005), mix (50 collisions), to_md, equilibrate; from A
+    o.vary = {study::parse_variation("mix.collisions=10,50,200"),
+              study::parse_variation("expand.lambda=1.002")};
+    const study::SensitivityPlan plan = study::plan_sensitivity(o);
+    ASSERT_EQ(plan.rows.size(), 4u); // the baseline, 10, 200 collisions, lambda 1.002
+    EXPECT_EQ(plan.baseline_values["mix.collisions"], 50.0);
+    EXPECT_EQ(plan.baseline_values["expand.lambda"], 1.005);
+    const auto field = [](const protocol::Recipe& r, const std::string& kind,
+                          const std::string& name) -> nlohmann::json {
+        for (const auto& s : r.stages)
+            if (s.kind == kind) return s.fields.contains(name) ? s.fields[name] : nullptr;
+        return "no stage";
+    };
+    EXPECT_EQ(plan.rows[1].recipe.name, "C@mix.collisions=10");
+    EXPECT_EQ(field(plan.rows[1].recipe, "mix", "collisions"), 10.0);
+    EXPECT_EQ(field(plan.rows[2].recipe, "mix", "collisions"), 200.0);
+    EXPECT_EQ(field(plan.rows[3].recipe, "expand", "lambda"), 1.002);
+    // The other stages, the parameters and the source are the baseline's.
+    EXPECT_EQ(field(plan.rows[3].recipe, "mix", "collisions"),
+              field(plan.rows[0].recipe, "mix", "collisions"));
+    EXPECT_EQ(plan.rows[1].recipe.parameters, plan.rows[0].recipe.parameters);
+    EXPECT_EQ(plan.rows[1].recipe.source, "A");
+    EXPECT_EQ(plan.rows[0].recipe.stages.size(), plan.rows[1].recipe.stages.size());
+}
+
 TEST(Sensitivity, BadVariationsNameTheOptionAndTheReason) {
     auto message = [](const std::function<void()>& f) -> std::string {
         try {
@@ -317,4 +344,21 @@ TEST(Sensitivity, BadVariationsNameTheOptionAndTheReason) {
     EXPECT_TRUE(starts(stage, "--vary mu: stage 3 (set) of recipe mine sets mu")) << stage;
     o.vary = {study::parse_variation("zeta=0.5")};
     EXPECT_EQ(message([&] { study::plan_sensitivity(o); }), "no error");
+    // Stage fields: an unknown kind or field, a list field, a stage the recipe lacks (its source
+    // is shared, not varied), a value outside the field's range, a text.
+    EXPECT_TRUE(starts(message([] { study::parse_variation("mixx.collisions=1"); }),
+                       "--vary mixx.collisions=1: unknown stage 'mixx'"));
+    EXPECT_TRUE(starts(message([] { study::parse_variation("mix.colisions=1"); }),
+                       "--vary mix.colisions=1: stage 'mix' has no number field 'colisions' "
+                       "(its fields: collisions)"));
+    o.recipe = "C";
+    o.vary = {study::parse_variation("melt.min_collisions=10")};
+    EXPECT_TRUE(starts(message([&] { study::plan_sensitivity(o); }),
+                       "--vary melt.min_collisions: recipe C has no stage 'melt' of its own (its "
+                       "source A is shared by every row)"));
+    o.vary = {study::parse_variation("mix.collisions=-1")};
+    EXPECT_TRUE(starts(message([&] { study::plan_sensitivity(o); }), "--vary mix.collisions=-1"));
+    o.vary = {study::parse_variation("expand.lambda=big")};
+    EXPECT_EQ(message([&] { study::plan_sensitivity(o); }),
+              "--vary expand.lambda=big: expected a number");
 }

@@ -32,7 +32,8 @@ void add_sensitivity(CLI::App& app) {
     cmd->add_option("recipe", args.options.recipe, "shipped recipe (A, C, D, ...) or TOML file")
         ->required();
     cmd->add_option("--vary", args.vary,
-                    "NAME=v1,v2,...: a run parameter (docs/PARAMETERS.md) and its values; "
+                    "NAME=v1,v2,...: a run parameter (docs/PARAMETERS.md), or KIND.FIELD, a "
+                    "field of the recipe's stages of that kind (mix.collisions), and its values; "
                     "repeat for more parameters, each varied alone")
         ->required();
     cmd->add_option("--n", args.options.study.n, "spheres per sample")->capture_default_str();

@@ -2,6 +2,7 @@
 // time over paired samples. It may call protocol/, io/ and the layers below.
 #include "study/sensitivity.hpp"
 
+#include "protocol/stage.hpp"
 #include "study/report.hpp"
 
 #include <fmt/core.h>
@@ -22,8 +23,28 @@ Variation parse_variation(const std::string& text) {
         throw StudyError("--vary " + text + ": expected NAME=v1,v2,... (a run parameter)");
     Variation v;
     v.parameter = text.substr(0, eq);
-    const auto* def = protocol::find_parameter(v.parameter);
-    if (!def) {
+    const auto dot = v.parameter.find('.');
+    if (dot != std::string::npos) { // KIND.FIELD: a field of the recipe's stages of that kind
+        const std::string kind_name = v.parameter.substr(0, dot);
+        const std::string field = v.parameter.substr(dot + 1);
+        const protocol::StageKind* kind = nullptr;
+        try {
+            kind = &protocol::stage_kind(kind_name, "--vary " + text);
+        } catch (const protocol::RecipeError& e) {
+            throw StudyError(e.what());
+        }
+        const protocol::StageField* f = kind->find(field);
+        if (!f || f->list) {
+            std::string names;
+            for (const auto& g : kind->fields)
+                if (!g.list) names += (names.empty() ? "" : ", ") + g.name;
+            throw StudyError("--vary " + text + ": stage '" + kind_name +
+                             "' has no number field '" + field +
+                             "' (its fields: " + (names.empty() ? "none" : names) + ")");
+        }
+    }
+    const auto* def = dot == std::string::npos ? protocol::find_parameter(v.parameter) : nullptr;
+    if (!def && dot == std::string::npos) {
         std::string names;
         for (const auto& d : protocol::parameter_table())
             names += (names.empty() ? "" : ", ") + d.name;
@@ -43,7 +64,7 @@ Variation parse_variation(const std::string& text) {
             rest.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
         if (tok.empty()) throw StudyError("--vary " + text + ": an empty value");
         nlohmann::json value;
-        if (def->check.type == protocol::Check::Type::string) {
+        if (def && def->check.type == protocol::Check::Type::string) {
             value = tok;
         } else {
             // A number as JSON reads it; anything else ("inf") is checked as text by the table.
@@ -57,6 +78,60 @@ Variation parse_variation(const std::string& text) {
     }
     return v;
 }
+
+namespace {
+
+/// The rows of a KIND.FIELD variation: the field set in every stage of that kind of the recipe
+/// (the recipe's own stages; its source state is shared by every row).
+void plan_stage_variation(const protocol::Recipe& base, const Variation& v, SensitivityPlan& plan) {
+    const auto dot = v.parameter.find('.');
+    const std::string kind_name = v.parameter.substr(0, dot), field = v.parameter.substr(dot + 1);
+    const protocol::StageKind& kind = protocol::stage_kind(kind_name, "--vary " + v.parameter);
+    std::vector<std::size_t> where;
+    for (std::size_t s = 0; s < base.stages.size(); ++s)
+        if (base.stages[s].kind == kind_name) where.push_back(s);
+    if (where.empty())
+        throw StudyError(fmt::format(
+            "--vary {}: recipe {} has no stage '{}' of its own{}", v.parameter, base.name,
+            kind_name,
+            base.source.empty() ? "" : " (its source " + base.source + " is shared by every row)"));
+    // The baseline: the recipe's value, which must be the same in all those stages.
+    const protocol::StageField* f = kind.find(field);
+    nlohmann::json baseline;
+    for (std::size_t s : where) {
+        const auto& fields = base.stages[s].fields;
+        const nlohmann::json b =
+            fields.contains(field) ? fields[field] : nlohmann::json(f->default_value);
+        if (!baseline.is_null() && b.get<double>() != baseline.get<double>())
+            throw StudyError(fmt::format("--vary {}: the stages '{}' of recipe {} set different "
+                                         "values of {}; vary a copy of the recipe instead",
+                                         v.parameter, kind_name, base.name, field));
+        baseline = b;
+    }
+    plan.baseline_values[v.parameter] = baseline;
+    std::set<double> values_seen;
+    for (std::size_t k = 0; k < v.values.size(); ++k) {
+        const std::string at = "--vary " + v.parameter + "=" + v.texts[k];
+        if (!v.values[k].is_number()) throw StudyError(at + ": expected a number");
+        try {
+            protocol::check_stage_field(kind, field, v.values[k], at);
+        } catch (const protocol::RecipeError& e) {
+            throw StudyError(e.what());
+        }
+        const double value = v.values[k].get<double>();
+        if (!values_seen.insert(value).second)
+            throw StudyError(at + ": this value is listed twice");
+        if (value == baseline.get<double>()) continue; // the baseline row
+        SensitivityPlan::Row row{v.parameter, v.texts[k], value, base};
+        for (std::size_t s : where)
+            row.recipe.stages[s].fields[field] = value;
+        row.recipe.name = base.name + "@" + v.parameter + "=" + v.texts[k];
+        row.recipe.description = base.description + " (" + v.parameter + " = " + v.texts[k] + ")";
+        plan.rows.push_back(std::move(row));
+    }
+}
+
+} // namespace
 
 SensitivityPlan plan_sensitivity(const SensitivityOptions& o) {
     SensitivityPlan plan;
@@ -73,6 +148,10 @@ SensitivityPlan plan_sensitivity(const SensitivityOptions& o) {
     for (const auto& v : o.vary) {
         if (!seen.insert(v.parameter).second)
             throw StudyError("--vary " + v.parameter + ": given twice (list its values once)");
+        if (v.parameter.find('.') != std::string::npos) {
+            plan_stage_variation(base, v, plan);
+            continue;
+        }
         const auto* def = protocol::find_parameter(v.parameter);
         for (std::size_t s = 0; s < base.stages.size(); ++s)
             if (base.stages[s].fields.contains(v.parameter))

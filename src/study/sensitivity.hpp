@@ -21,8 +21,10 @@ struct Variation {
 
 /// "NAME=v1,v2,...": throws StudyError "--vary TEXT: reason" for a missing '=', an empty
 /// value, or a parameter a sensitivity cannot vary (unknown, or state, n, seed, threads: the
-/// rows are paired by n and seed, and threads do not change results). The values are checked
-/// against the parameter's range by plan_sensitivity.
+/// rows are paired by n and seed, and threads do not change results). NAME may also be
+/// KIND.FIELD, a number field of a stage kind (mix.collisions, expand.lambda): the rows then
+/// set it in every stage of that kind of the recipe. The values are checked against the
+/// parameter's (or field's) range by plan_sensitivity.
 Variation parse_variation(const std::string& text);
 
 struct SensitivityOptions {
@@ -32,9 +34,10 @@ struct SensitivityOptions {
 };
 
 /// The rows: the recipe as it is (the baseline) and, per value, the recipe with that value in
-/// its [parameters] (the name RECIPE@NAME=VALUE). A value equal to the baseline's is the
-/// baseline row and is not run twice. The recipe's source state (C from A) is the same for
-/// every row: prepared once per sample with its own parameters and shared.
+/// its [parameters], or in its stages of that kind for KIND.FIELD (the name RECIPE@NAME=VALUE). A
+/// value equal to the baseline's is the baseline row and is not run twice. The recipe's source
+/// state (C from A) is the same for every row: prepared once per sample with its own parameters and
+/// shared.
 struct SensitivityPlan {
     struct Row {
         std::string parameter;  ///< "" for the baseline
