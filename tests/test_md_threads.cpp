@@ -2,8 +2,8 @@
 // partitions of the rows, direct and deferred halves of the pair forces instead of the one-thread
 // scatter), on a frictional gas compressed under stress control until it jams, with neighbour
 // rebuilds, with equal and unequal radii (the lane kernel's inputs differ: m_eff and sqrt(R*)
-// per pair), with the lattice's numbering and a shuffled one, and with frozen spheres and
-// external forces (treatment II's modes).
+// per pair), with the lattice's numbering and a shuffled one, with frozen spheres and external
+// forces (treatment II's modes), and without friction (spins and torques left out).
 #include "geometry/lattice.hpp"
 #include "md/engine.hpp"
 
@@ -36,11 +36,11 @@ Packing shuffled(const Packing& q, std::uint64_t seed) {
     return p;
 }
 
-Packing gas(bool polydisperse, bool shuffle = false) {
+Packing gas(bool polydisperse, bool shuffle = false, double mu = 0.3) {
     Packing p = fcc_lattice(5, 0.6, 1.0, 4928459); // 500 spheres
     p.material.kappa = 39000.0;
     p.material.nu = 0.3;
-    p.material.mu = 0.3;
+    p.material.mu = mu;
     p.material.zeta = 0.98;
     if (polydisperse) {
         std::mt19937_64 g(7);
@@ -57,8 +57,9 @@ struct Result {
     double pressure = 0.0;
 };
 
-Result simulate(bool polydisperse, int threads, bool shuffle = false, bool frozen = false) {
-    Result out{gas(polydisperse, shuffle)};
+Result simulate(bool polydisperse, int threads, bool shuffle = false, bool frozen = false,
+                double mu = 0.3) {
+    Result out{gas(polydisperse, shuffle, mu)};
     md::Options o;
     o.threads = threads;
     md::Modes modes;
@@ -82,14 +83,15 @@ Result simulate(bool polydisperse, int threads, bool shuffle = false, bool froze
 } // namespace
 
 TEST(Threads, OneTwoAndThreeThreadsGiveTheSameBits) {
-    for (int c = 0; c < 4; ++c) {
+    for (int c = 0; c < 5; ++c) {
         const bool poly = c == 1, shuffle = c >= 2, frozen = c == 3;
-        const Result one = simulate(poly, 1, shuffle, frozen);
+        const double mu = c == 4 ? 0.0 : 0.3; // frictionless: no torques are summed
+        const Result one = simulate(poly, 1, shuffle, frozen, mu);
         ASSERT_GT(one.p.contacts.size(), 200u)
             << "the test needs a contact network, got " << one.p.contacts.size();
         ASSERT_GT(one.builds, 1) << "the test needs neighbour rebuilds";
         for (int threads : {2, 3}) {
-            const Result t = simulate(poly, threads, shuffle, frozen);
+            const Result t = simulate(poly, threads, shuffle, frozen, mu);
             EXPECT_EQ(t.pressure, one.pressure) << threads << " threads, case " << c;
             EXPECT_EQ(t.p.cell.L, one.p.cell.L);
             ASSERT_EQ(t.p.contacts.size(), one.p.contacts.size());

@@ -239,8 +239,12 @@ void Engine::find_touching(int i0, int i1, Touching& buf) {
     buf.count = m;
 }
 
-template <bool Scatter>
+template <bool Scatter, bool Friction>
 void Engine::contact_pass(Touching& buf) {
+    // Friction false (mu = 0): the law reads neither the spins nor the old T, n, h, sqrt h
+    // (their columns keep the zeros or stale values they hold, unread), T is zero, and each
+    // torque half is n x 0 times a lever arm, a signed zero that leaves a sum started from +0
+    // at +0: the torques are not gathered or added, with the same bits.
     using contact::Col;
     const Vec3 rate = p_.cell.strain_rate();
     const Vec3* v = p_.v.data();
@@ -276,15 +280,19 @@ void Engine::contact_pass(Touching& buf) {
                 const std::size_t o = a * s1 + m;
                 dx[o] = dm[a];
                 vx[o] = (v[j][a] - v[i][a]) + rate[a] * dm[a];
-                wix[o] = w[i][a];
-                wjx[o] = w[j][a];
-                Tx[o] = hk.T[a];
-                nx[o] = hk.n[a];
+                if constexpr (Friction) {
+                    wix[o] = w[i][a];
+                    wjx[o] = w[j][a];
+                    Tx[o] = hk.T[a];
+                    nx[o] = hk.n[a];
+                }
             }
             Ri[m] = R[i];
             Rj[m] = R[j];
-            hh[m] = hk.h;
-            sqrt_h[m] = hk.sqrt_h;
+            if constexpr (Friction) {
+                hh[m] = hk.h;
+                sqrt_h[m] = hk.sqrt_h;
+            }
             double me = mono_meff_, sr = mono_sqrt_Rstar_;
             if (!mono_) { // equal spheres (the paper's samples) skip a division and a root
                 const double mi = p_.mass(i), mj = p_.mass(j);
@@ -317,22 +325,26 @@ void Engine::contact_pass(Touching& buf) {
             if constexpr (Scatter) {
                 force_[i] -= F;
                 force_[j] += F;
-                torque_[i] += Qi;
-                torque_[j] += Qj;
+                if constexpr (Friction) {
+                    torque_[i] += Qi;
+                    torque_[j] += Qj;
+                }
             } else { // threads: engine.hpp, defer_
                 const unsigned d = defer_[k];
                 if ((d & 1u) == 0) {
                     force_[slot_[i]] -= F;
-                    torque_[slot_[i]] += Qi;
+                    if constexpr (Friction) torque_[slot_[i]] += Qi;
                 }
                 if ((d & 2u) == 0) {
                     force_[slot_[j]] += F;
-                    torque_[slot_[j]] += Qj;
+                    if constexpr (Friction) torque_[slot_[j]] += Qj;
                 }
                 if (d != 0) {
                     pair_F_[k] = F;
-                    pair_Qi_[k] = Qi;
-                    pair_Qj_[k] = Qj;
+                    if constexpr (Friction) {
+                        pair_Qi_[k] = Qi;
+                        pair_Qj_[k] = Qj;
+                    }
                 }
             }
             W.noalias() += F * Vec3(cdx[m], cdy[m], cdz[m]).transpose();
@@ -361,6 +373,7 @@ void Engine::add_deferred(int s0, int s1) {
     // a single-thread scatter adds them (in-list by ascending i, then the own row). A pair not
     // evaluated this step (active_ 0) adds +0, which leaves a sum started from +0 unchanged.
     const unsigned char* active = active_.data();
+    const bool friction = law_.mu > 0.0;
     for (int s = s0; s < s1; ++s) {
         const int u1 = list_.in_start[s + 1];
         const bool own = own_row_deferred_[s] != 0;
@@ -369,15 +382,15 @@ void Engine::add_deferred(int s0, int s1) {
         for (int u = defer_begin_[s]; u < u1; ++u) {
             const int k = list_.in_pair[u];
             F += masked(pair_F_[k], active[k]);
-            Q += masked(pair_Qj_[k], active[k]);
+            if (friction) Q += masked(pair_Qj_[k], active[k]);
         }
         if (own)
             for (int k = list_.start[s]; k < list_.start[s + 1]; ++k) {
                 F -= masked(pair_F_[k], active[k]);
-                Q += masked(pair_Qi_[k], active[k]);
+                if (friction) Q += masked(pair_Qi_[k], active[k]);
             }
         force_[s] = F;
-        torque_[s] = Q;
+        torque_[s] = Q; // without friction, +0 (contact_pass)
     }
 }
 
@@ -388,7 +401,10 @@ void Engine::compute_forces() {
     std::fill(force_.begin(), force_.end(), Vec3::Zero());
     std::fill(torque_.begin(), torque_.end(), Vec3::Zero());
     find_touching(0, static_cast<int>(p_.size()), touching_[0]);
-    contact_pass<true>(touching_[0]);
+    if (law_.mu > 0.0)
+        contact_pass<true, true>(touching_[0]);
+    else
+        contact_pass<true, false>(touching_[0]);
     virial_.setZero();
     for (const auto& b : virial_blocks_)
         virial_ += b;
@@ -554,7 +570,10 @@ void Engine::run_threads(long steps) {
             for (int blk = a / kVirialBlock; blk < (b + kVirialBlock - 1) / kVirialBlock; ++blk)
                 virial_blocks_[blk].setZero();
             find_touching(a, b, touching_[t]);
-            contact_pass<false>(touching_[t]);
+            if (law_.mu > 0.0)
+                contact_pass<false, true>(touching_[t]);
+            else
+                contact_pass<false, false>(touching_[t]);
 #pragma omp barrier
             add_deferred(a, b);
             if (t == 0) {

@@ -119,9 +119,9 @@ class Engine {
     /// Pass 2: the contact law on the touching pairs, in three loops: gather the pair data into
     /// columns, the lane kernel (contact/lanes.hpp: 4 or 8 contacts per instruction, the same
     /// bits as contact::evaluate), then write back histories and forces in pair order. Scatter: add
-    /// straight into force_ / torque_ (one thread); otherwise store per pair and gather later.
-    /// Virial in blocks.
-    template <bool Scatter>
+    /// straight into force_ / torque_ (one thread); otherwise into the writers' slots or per pair
+    /// (defer_). Friction: mu > 0 (without, spins and torques are left out). Virial in blocks.
+    template <bool Scatter, bool Friction>
     void contact_pass(Touching& buf);
 
     Packing& p_;
