@@ -445,7 +445,7 @@ void Engine::drift(int i0, int i1, const Vec3& ratio) {
 }
 
 template <bool PerSphere>
-void Engine::kick(int i0, int i1, Eigen::Matrix3d& mvv) {
+void Engine::kick(int i0, int i1, Eigen::Matrix3d& mvv, const char* pick, char want) {
     // The kinetic stress uses the mean of the two half-step velocities (time t). PerSphere:
     // each sphere's m v v^T is stored, for a sum in sphere order after the threads.
     const std::vector<char>& frozen = modes_.frozen;
@@ -453,6 +453,7 @@ void Engine::kick(int i0, int i1, Eigen::Matrix3d& mvv) {
     const bool has_frozen = !frozen.empty();
     const bool has_external = !external_force.empty();
     for (int i = i0; i < i1; ++i) {
+        if (pick != nullptr && pick[i] != want) continue;
         const double m = p_.mass(i);
         const Vec3 vold = p_.v[i];
         if (has_frozen && frozen[i]) {
@@ -574,14 +575,20 @@ void Engine::run_threads(long steps) {
                 contact_pass<false, true>(touching_[t]);
             else
                 contact_pass<false, false>(touching_[t]);
-#pragma omp barrier
-            add_deferred(a, b);
+            // A sphere that only its owner reads and adds to (no lower thread's rows list it:
+            // own_row_deferred_ 0) has its whole force now and is kicked before the barrier;
+            // thread 0 has only such spheres. The others wait for the lower threads' sums.
+            Eigen::Matrix3d unused;
             if (t == 0) {
                 mvv.setZero();
                 kick<false>(a, b, mvv);
             } else {
-                Eigen::Matrix3d unused;
-                kick<true>(a, b, unused);
+                kick<true>(a, b, unused, own_row_deferred_.data(), 0);
+            }
+#pragma omp barrier
+            if (t > 0) {
+                add_deferred(a, b);
+                kick<true>(a, b, unused, own_row_deferred_.data(), 1);
             }
 #pragma omp barrier
 #pragma omp master

@@ -91,8 +91,9 @@ class Engine {
     /// The parts of a step, shared by step_one() and run_threads() (threads > 1).
     Vec3 drift_cell();
     void drift(int i0, int i1, const Vec3& ratio);
+    /// Spheres [i0, i1), or those of them with pick[i] == want.
     template <bool PerSphere>
-    void kick(int i0, int i1, Eigen::Matrix3d& mvv);
+    void kick(int i0, int i1, Eigen::Matrix3d& mvv, const char* pick = nullptr, char want = 0);
     void finish_step(const Eigen::Matrix3d& mvv);
     void step_one();
     /// threads > 1: `steps` steps in one parallel region, four barriers per step.
