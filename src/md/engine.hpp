@@ -137,16 +137,18 @@ class Engine {
     // Determinism with threads. A single thread adds each pair's force to its two spheres in
     // list order, so sphere s sums the pairs where it is j by ascending i, then its own row.
     // With threads, each owns a range of rows (bounds_). The lowest thread whose rows touch s
-    // (its writer) adds its pairs of s straight into force_[s], in list order: they come first
-    // in the one-thread order. Every later contribution (pairs of higher threads' rows) is
-    // stored at its list index, and the owner of s adds those after a barrier, again in list
-    // order. Every sum is therefore the one-thread sum, operation for operation: the same bits
-    // for any thread count and any partition, so a resumed run repeats an uninterrupted one.
+    // (its writer) adds its pairs of s straight into s's slot (slot_: force_[s], or a block of
+    // the writer's own), in list order: they come first in the one-thread order. Every later
+    // contribution (pairs of higher threads' rows) is stored at its list index, and the owner
+    // of s adds those after a barrier, again in list order. Every sum is therefore the one-thread
+    // sum, operation for operation: the same bits for any thread count and any partition, so a
+    // resumed run repeats an uninterrupted one.
     std::vector<Vec3> pair_F_, pair_Qi_, pair_Qj_; ///< per listed pair (threads > 1)
     /// Per listed pair: bit 0, the i half waits for i's owner; bit 1, the j half for j's.
     std::vector<unsigned char> defer_;
     /// Per sphere: the first index into list_.in_pair whose pair waits (the rest of its in-list
-    /// waits too: rows ascend), and whether its own row's halves wait.
+    /// waits too: rows ascend), and whether its own row's halves wait, i.e. whether a lower
+    /// thread writes it (such a sphere is kicked only after the barrier).
     std::vector<int> defer_begin_;
     std::vector<char> own_row_deferred_;
     /// Per sphere: where its writer sums (itself, or the writer's block past n in force_);
