@@ -143,18 +143,20 @@ void Engine::assign_writers() {
     // Spheres whose writer is not their owner: the writer sums its halves in a block of its
     // own at the end of force_ (three cache lines of padding between threads), so that no
     // thread writes the owner's cache lines during the pair pass; the owner starts from it.
+    constexpr int kPad = 8; // Vec3s between the blocks: three cache lines
     slot_.resize(n);
-    halo_begin_.assign(nt + 1, 0);
+    halo_begin_.assign(nt, 0);
+    halo_end_.assign(nt, 0);
     int h = n;
     for (int t = 0; t < nt; ++t) {
-        h += 8;
+        h += kPad;
         halo_begin_[t] = h;
         for (int s = 0; s < n; ++s)
             if (writer[s] == t) slot_[s] = owner[s] == t ? s : h++;
+        halo_end_[t] = h;
     }
-    halo_begin_[nt] = h;
-    force_.resize(h + 8);
-    torque_.resize(h + 8);
+    force_.resize(h + kPad);
+    torque_.resize(h + kPad);
     const std::size_t np = list_.pairs();
     defer_.resize(np);
     for (std::size_t k = 0; k < np; ++k) {
@@ -564,8 +566,7 @@ void Engine::run_threads(long steps) {
             const int a = bounds_[t], b = bounds_[t + 1];
             std::fill(force_.begin() + a, force_.begin() + b, Vec3::Zero());
             std::fill(torque_.begin() + a, torque_.begin() + b, Vec3::Zero());
-            const int h0 = halo_begin_[t];
-            const int h1 = t + 1 < nt ? halo_begin_[t + 1] - 8 : halo_begin_[nt];
+            const int h0 = halo_begin_[t], h1 = halo_end_[t];
             std::fill(force_.begin() + h0, force_.begin() + h1, Vec3::Zero());
             std::fill(torque_.begin() + h0, torque_.begin() + h1, Vec3::Zero());
             for (int blk = a / kVirialBlock; blk < (b + kVirialBlock - 1) / kVirialBlock; ++blk)

@@ -152,8 +152,8 @@ class Engine {
     std::vector<int> defer_begin_;
     std::vector<char> own_row_deferred_;
     /// Per sphere: where its writer sums (itself, or the writer's block past n in force_);
-    /// per thread: the first index of its block.
-    std::vector<int> slot_, halo_begin_;
+    /// per thread: its block [halo_begin_, halo_end_).
+    std::vector<int> slot_, halo_begin_, halo_end_;
     std::vector<unsigned char> active_; ///< per listed pair: history h != 0
     std::vector<int> pair_row_;         ///< per listed pair: its i
     std::vector<Vec3> vmid_sphere_;     ///< per sphere: mid-step velocity (threads > 1)
