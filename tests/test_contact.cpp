@@ -252,6 +252,104 @@ TEST(TangentialSpring, WaltonRuleNeverCreatesEnergy) {
     }
 }
 
+TEST(TangentialSpring, WithoutWaltonUnloadingKeepsT) {
+    // Load tangentially at fixed h, then reduce h: the paper's law scales T by
+    // sqrt(h / h_old) (K_T ~ sqrt h), the variant without Walton keeps it.
+    Material m;
+    m.kappa = 39000.0;
+    m.mu = Material::infinite_mu();
+    m.zeta = 0.0;
+    const Vec3 n(0, 0, 1);
+    const double dt = 1e-4;
+    for (bool walton : {true, false}) {
+        m.walton = walton;
+        const contact::Law law = contact::Law::from(m);
+        contact::History hist;
+        for (int k = 0; k < 50; ++k)
+            contact::evaluate(law, static_pair(2e-4, n, Vec3(0.01, 0, 0)), dt, hist);
+        const double T0 = hist.T.norm();
+        contact::evaluate(law, static_pair(1e-4, n, Vec3::Zero()), dt, hist);
+        const double expected = walton ? T0 * std::sqrt(0.5) : T0;
+        EXPECT_NEAR(hist.T.norm(), expected, 1e-12 * T0) << "walton " << walton;
+    }
+}
+
+TEST(TangentialSpring, CoulombOnTheTotalNormalForceVariant) {
+    // Sliding while the spheres approach at speed hdot: the bound is mu N_el in the paper's
+    // law, mu (N_el + alpha hdot) in the variant, and zero when the total force is tensile.
+    Material m;
+    m.kappa = 39000.0;
+    m.mu = 0.3;
+    m.zeta = 0.5;
+    const Vec3 n(0, 0, 1);
+    const double h = 1e-4, dt = 1e-4;
+    for (double hdot : {0.02, -0.05}) {
+        for (bool total : {false, true}) {
+            m.coulomb_total = total;
+            const contact::Law law = contact::Law::from(m);
+            contact::History hist;
+            contact::PairState s = static_pair(h, n, Vec3(1.0, 0, 0)); // slides at once
+            s.vrel.z() = -hdot;                                        // j moves towards i: h grows
+            const contact::Force f = contact::evaluate(law, s, dt, hist);
+            const double N = f.F.dot(n);
+            const double bound = total ? 0.3 * std::max(N, 0.0) : 0.3 * f.N_elastic;
+            EXPECT_NEAR(hist.T.norm(), bound, 1e-12 * f.N_elastic)
+                << "hdot " << hdot << " total " << total;
+            if (total && hdot < 0.0) {
+                EXPECT_LT(N, 0.0) << "the viscous pull must exceed the elastic push here";
+            }
+        }
+    }
+}
+
+TEST(Objectivity, ProjectedTransportLosesTUnderRotation) {
+    // The variant that projects T instead of turning it: under a rigid rotation of the pair
+    // |T| decays (the paper's transport keeps it: RigidRotationKeepsForcesAndTurnsT).
+    Material m;
+    m.kappa = 39000.0;
+    m.mu = Material::infinite_mu();
+    m.zeta = 0.0;
+    m.rotate_T = false;
+    const contact::Law law = contact::Law::from(m);
+    const double h = 1e-4, dt = 1e-4;
+    const Vec3 n0(1, 0, 0), Omega(0, 0, 10.0);
+    contact::History hist;
+    contact::PairState s;
+    s.Ri = s.Rj = 0.5;
+    s.meff = 0.5;
+    s.sqrt_Rstar = 0.5;
+    s.omega_i = s.omega_j = Vec3::Zero();
+    s.d = (1.0 - h) * n0;
+    s.vrel = Vec3(0, 0, 0.05);
+    for (int k = 0; k < 100; ++k)
+        contact::evaluate(law, s, dt, hist);
+    const double T0 = hist.T.norm();
+    ASSERT_GT(T0, 0.0);
+    const Vec3 T_start = hist.T;
+    // A T along z (the rotation axis) stays tangent; a second contact is loaded along y.
+    contact::History h2;
+    s.vrel = Vec3(0, 0.05, 0);
+    for (int k = 0; k < 100; ++k)
+        contact::evaluate(law, s, dt, h2);
+    const double Ty = h2.T.norm();
+    const int steps = 10000; // 10 rad
+    for (int k = 1; k <= steps; ++k) {
+        const Eigen::AngleAxisd rot(Omega.norm() * dt * k, Omega.normalized());
+        s.d = rot * ((1.0 - h) * n0);
+        s.vrel = Omega.cross(s.d);
+        s.omega_i = s.omega_j = Omega;
+        contact::evaluate(law, s, dt, hist);
+        contact::evaluate(law, s, dt, h2);
+    }
+    EXPECT_NEAR(hist.T.norm(), T0, 1e-9 * T0) << "T along the rotation axis is not touched";
+    EXPECT_NEAR(hist.T.dot(T_start), T0 * T0, 1e-9 * T0 * T0);
+    // Each step projects away the fraction 1 - cos(Omega dt) of T: |T| -> |T| cos^N(Omega dt),
+    // and the rolling part of the relative velocity is zero for a rigid rotation.
+    const double expected = Ty * std::pow(std::cos(Omega.norm() * dt), steps);
+    EXPECT_NEAR(h2.T.norm(), expected, 1e-9 * Ty) << "projected T decays under rotation";
+    EXPECT_LT(h2.T.norm(), Ty * (1.0 - 1e-3));
+}
+
 TEST(Objectivity, RigidRotationKeepsForcesAndTurnsT) {
     Material m;
     m.kappa = 39000.0;

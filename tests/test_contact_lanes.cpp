@@ -183,6 +183,27 @@ TEST(ContactLanes, EveryKernelGivesTheReferenceBits) {
     EXPECT_GE(tested, 1);
 }
 
+TEST(ContactLanes, TheTangentialLawVariantsGiveTheReferenceBits) {
+    // Each variant of the tangential law (Material: walton, rotate_T, coulomb_total) alone,
+    // at finite and infinite friction: the kernels follow the reference there too.
+    std::mt19937_64 g(20261221);
+    const double dt = 2.5e-4;
+    for (Isa isa : {Isa::scalar, Isa::avx2, Isa::avx512}) {
+        if (!cpu_has(isa)) continue;
+        for (int variant = 0; variant < 3; ++variant)
+            for (double mu : {0.3, std::numeric_limits<double>::infinity()}) {
+                Law law = law_with(mu);
+                law.walton = variant != 0;
+                law.rotate_T = variant != 1;
+                law.coulomb_total = variant == 2;
+                const std::vector<Case> cases = make_cases(g, 1003);
+                const Comparison c = compare(isa, law, dt, cases);
+                EXPECT_EQ(c.differing, 0) << isa_name(isa) << " variant " << variant << " mu " << mu
+                                          << ": first differing contact " << c.first_bad;
+            }
+    }
+}
+
 TEST(ContactLanes, TheRunTimeChoiceIsSupported) {
     EXPECT_TRUE(cpu_has(kernel_isa()));
 }

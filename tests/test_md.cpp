@@ -147,10 +147,13 @@ TEST(Equilibrium, CompressedGasReachesEveryCriterionWithinTheCap) {
     EXPECT_GT(p.phi(), 0.5);
 }
 
-TEST(Checkpoint, ResumedRunEndsBitForBitWhereUninterruptedEnds) {
+namespace {
+
+/// Runs small D with `par` uninterrupted and from a checkpoint taken mid-equilibrate; expects
+/// the same bits; returns the final packing.
+Packing resume_matches(const protocol::RecipeParams& par, const std::string& tag) {
     const protocol::Recipe rec = protocol::load_recipe("D");
-    const protocol::RecipeParams par = small_d(rec, 5);
-    const auto dir = std::filesystem::temp_directory_path() / "granpack_test_ckpt";
+    const auto dir = std::filesystem::temp_directory_path() / ("granpack_test_ckpt_" + tag);
     std::filesystem::create_directories(dir);
     const std::string ckpt = (dir / "mid.h5").string();
     const std::string a = (dir / "a.h5").string(), b = (dir / "b.h5").string();
@@ -166,24 +169,55 @@ TEST(Checkpoint, ResumedRunEndsBitForBitWhereUninterruptedEnds) {
     Packing p;
     protocol::run_recipe(rec, par, p, hooks);
     io::write_packing(a, p);
-    ASSERT_TRUE(std::filesystem::exists(ckpt)) << "no checkpoint was taken mid-run";
+    EXPECT_TRUE(std::filesystem::exists(ckpt)) << "no checkpoint was taken mid-run";
+    if (!std::filesystem::exists(ckpt)) return p;
 
     Packing q = io::read_packing(ckpt);
     EXPECT_EQ(q.progress.stage, 3);
+    EXPECT_EQ(q.material.walton, p.material.walton);
+    EXPECT_EQ(q.material.rotate_T, p.material.rotate_T);
+    EXPECT_EQ(q.material.coulomb_total, p.material.coulomb_total);
     protocol::run_recipe(rec, par, q, {});
     io::write_packing(b, q);
 
-    ASSERT_EQ(p.size(), q.size());
+    EXPECT_EQ(p.size(), q.size());
     EXPECT_EQ(p.steps, q.steps);
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        ASSERT_EQ(p.r[i], q.r[i]) << "sphere " << i;
-        ASSERT_EQ(p.v[i], q.v[i]) << "sphere " << i;
+    for (std::size_t i = 0; i < std::min(p.size(), q.size()); ++i) {
+        EXPECT_EQ(p.r[i], q.r[i]) << "sphere " << i;
+        EXPECT_EQ(p.v[i], q.v[i]) << "sphere " << i;
+        if (p.r[i] != q.r[i]) break;
     }
     std::ifstream fa(a, std::ios::binary), fb(b, std::ios::binary);
     const std::string ca((std::istreambuf_iterator<char>(fa)), {});
     const std::string cb((std::istreambuf_iterator<char>(fb)), {});
     EXPECT_TRUE(ca == cb) << "the two final files differ";
     std::filesystem::remove_all(dir);
+    return p;
+}
+
+} // namespace
+
+TEST(Checkpoint, ResumedRunEndsBitForBitWhereUninterruptedEnds) {
+    const protocol::Recipe rec = protocol::load_recipe("D");
+    resume_matches(small_d(rec, 5), "paper");
+}
+
+TEST(Checkpoint, AVariantTangentialLawIsStoredAndResumesAsItself) {
+    // The variants of the tangential law travel with the packing (file and checkpoint), and
+    // they change the dynamics: the final state is not the paper law's.
+    const protocol::Recipe rec = protocol::load_recipe("D");
+    protocol::RecipeParams par = small_d(rec, 5);
+    Packing paper;
+    protocol::run_recipe(rec, par, paper, {});
+    par.walton = "off";
+    par.transport = "project";
+    par.coulomb_normal = "total";
+    const Packing variant = resume_matches(par, "variant");
+    EXPECT_FALSE(variant.material.walton);
+    EXPECT_FALSE(variant.material.rotate_T);
+    EXPECT_TRUE(variant.material.coulomb_total);
+    EXPECT_TRUE(paper.material.paper_tangential_law());
+    EXPECT_NE(paper.r, variant.r) << "the variant law left the dynamics unchanged";
 }
 
 TEST(PackingFile, BadInputNamesFileAndField) {

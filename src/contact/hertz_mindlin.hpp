@@ -12,13 +12,18 @@ namespace granpack::contact {
 
 /// Constants of the law, precomputed from a Material (reduced units a = m = P = 1).
 struct Law {
-    double Et = 1.0;       ///< E / (1 - nu^2), units of P
-    double kt_ratio = 1.0; ///< K_T / K_N = (2 - 2 nu) / (2 - nu)
-    double mu = 0.0;       ///< friction coefficient (may be +infinity)
-    double zeta = 0.0;     ///< normal damping, fraction of critical
+    double Et = 1.0;            ///< E / (1 - nu^2), units of P
+    double kt_ratio = 1.0;      ///< K_T / K_N = (2 - 2 nu) / (2 - nu)
+    double mu = 0.0;            ///< friction coefficient (may be +infinity)
+    double zeta = 0.0;          ///< normal damping, fraction of critical
+    bool walton = true;         ///< Material::walton
+    bool rotate_T = true;       ///< Material::rotate_T
+    bool coulomb_total = false; ///< Material::coulomb_total
 
     static Law from(const Material& m) {
-        return Law{m.Et(), (2.0 - 2.0 * m.nu) / (2.0 - m.nu), m.mu, m.zeta};
+        return Law{
+            m.Et(),         (2.0 - 2.0 * m.nu) / (2.0 - m.nu), m.mu, m.zeta, m.walton, m.rotate_T,
+            m.coulomb_total};
     }
     /// Effective radius R* = R_i R_j / (R_i + R_j).
     static double reduced_radius(double Ri, double Rj) { return Ri * Rj / (Ri + Rj); }
@@ -148,15 +153,20 @@ struct Geometry {
     if (law.mu > 0.0) {
         T = hist.T;
         if (hist.h > 0.0) {
-            T = rotate_between(T, hist.n, n);                                // rolling
-            T = rotate_about(T, n, 0.5 * dt * n.dot(s.omega_i + s.omega_j)); // pivoting
-            T -= T.dot(n) * n; // round-off only: both rotations keep T tangent
+            if (law.rotate_T) {
+                T = rotate_between(T, hist.n, n);                                // rolling
+                T = rotate_about(T, n, 0.5 * dt * n.dot(s.omega_i + s.omega_j)); // pivoting
+            }
+            // Round-off only after the rotations, which keep T tangent; without them (the
+            // variant) the projection on the new tangent plane that simpler codes use.
+            T -= T.dot(n) * n;
             // Walton: K_T(h)/K_T(h_old), never up. h = R_i + R_j - r carries an absolute
             // round-off of a few eps (R_i + R_j); a "decrease" below that is noise, and
             // acting on it would ratchet T down in a perfectly static contact.
             // Written as a select (T * 1 is T exactly): loading and unloading alternate
             // from step to step and a branch would mispredict.
-            const bool unloading = hist.h - h > 4.0 * std::numeric_limits<double>::epsilon() * sum;
+            const bool unloading =
+                law.walton && hist.h - h > 4.0 * std::numeric_limits<double>::epsilon() * sum;
             const double walton = sqrt_h / hist.sqrt_h;
             T *= unloading ? walton : 1.0;
         }
@@ -164,7 +174,8 @@ struct Geometry {
         const Vec3 du = -dt * vc; // displacement of i relative to j at the contact
         T += kt * (du - du.dot(n) * n);
         if (std::isfinite(law.mu)) {
-            const double Tmax = law.mu * N_el;
+            // The variant bounds T by the total normal force, never below zero.
+            const double Tmax = law.mu * (law.coulomb_total ? (N > 0.0 ? N : 0.0) : N_el);
             const double T2 = T.squaredNorm();
             // A select as well: sliding or not is data-dependent.
             const double slide = Tmax / std::sqrt(T2);

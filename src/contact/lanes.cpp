@@ -95,8 +95,9 @@ void run_scalar(const Law& law, double dt, Lanes& lanes, int count) {
 void evaluate_lanes(Isa isa, const Law& law, double dt, Lanes& lanes, int count) {
     if (static_cast<std::size_t>(count) > lanes.capacity())
         throw std::invalid_argument("evaluate_lanes: more contacts than the lanes hold");
-    const lanes_detail::LawConstants k{law.Et,       law.kt_ratio,         law.mu, law.zeta, dt,
-                                       law.mu > 0.0, std::isfinite(law.mu)};
+    const lanes_detail::LawConstants k{
+        law.Et,       law.kt_ratio,          law.mu,     law.zeta,     dt,
+        law.mu > 0.0, std::isfinite(law.mu), law.walton, law.rotate_T, law.coulomb_total};
     switch (isa) {
     case Isa::avx2:
         lanes_detail::run_avx2(k, lanes.data(), lanes.stride(), count);

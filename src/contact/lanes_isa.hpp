@@ -51,8 +51,9 @@ namespace lanes_detail {
 /// The law's constants as the kernels need them.
 struct LawConstants {
     double Et, kt_ratio, mu, zeta, dt;
-    bool friction; ///< mu > 0
-    bool coulomb;  ///< mu finite
+    bool friction;                        ///< mu > 0
+    bool coulomb;                         ///< mu finite
+    bool walton, rotate_T, coulomb_total; ///< Law's variants of the tangential law
 };
 
 /// `base` holds Col::count columns of `stride` doubles (stride a multiple of 8).

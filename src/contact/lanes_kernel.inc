@@ -83,12 +83,15 @@ void run_kernel(const LawConstants& c, double* base, unsigned long stride, int c
             const V a = (1.0 - t * t) * inv, b = 2.0 * t * inv;
             const V3 nxv = cross(n, Tr);
             V3 T1{a * Tr.x + b * nxv.x, a * Tr.y + b * nxv.y, a * Tr.z + b * nxv.z};
+            if (!c.rotate_T) T1 = T0; // the variant: projected, not turned
             const V tn = dot(T1, n);
             T1 = V3{T1.x - tn * n.x, T1.y - tn * n.y, T1.z - tn * n.z};
             // Walton
-            const auto unloading = h0 - h > 4.0 * __DBL_EPSILON__ * sum;
-            const V walton = sqrt_h / sqrt_h0;
-            T1 = scale(unloading ? walton : one, T1);
+            if (c.walton) {
+                const auto unloading = h0 - h > 4.0 * __DBL_EPSILON__ * sum;
+                const V walton = sqrt_h / sqrt_h0;
+                T1 = scale(unloading ? walton : one, T1);
+            }
             T = select(h0 > 0.0, T1, T0);
             const V kt = c.kt_ratio * kn;
             const V3 du = scale(V{} - c.dt, vc);
@@ -97,7 +100,7 @@ void run_kernel(const LawConstants& c, double* base, unsigned long stride, int c
             T.y += kt * (du.y - dn * n.y);
             T.z += kt * (du.z - dn * n.z);
             if (c.coulomb) {
-                const V Tmax = c.mu * N_el;
+                const V Tmax = c.mu * (c.coulomb_total ? (N > 0.0 ? N : V{}) : N_el);
                 const V T2 = dot(T, T);
                 const V slide = Tmax / vsqrt(T2);
                 T = scale(T2 > Tmax * Tmax ? slide : one, T);

@@ -18,7 +18,13 @@ struct Material {
     double nu = 0.3;        ///< Poisson ratio
     double mu = 0.0;        ///< Coulomb friction coefficient; infinity means no sliding
     double zeta = 0.98;     ///< normal damping, fraction of critical
+    // Variants of the tangential law (MODEL.md section 2), for sensitivity studies; the
+    // defaults are the paper's law.
+    bool walton = true;         ///< scale T by K_T(h)/K_T(h_old) when the deflection decreases
+    bool rotate_T = true;       ///< T turns with the contact (false: projected on the new plane)
+    bool coulomb_total = false; ///< Coulomb bound mu times the total N (false: the elastic N)
     double Et() const { return std::pow(kappa, 1.5); }
+    bool paper_tangential_law() const { return walton && rotate_T && !coulomb_total; }
     bool frictionless() const { return mu == 0.0; }
     static double infinite_mu() { return std::numeric_limits<double>::infinity(); }
 };

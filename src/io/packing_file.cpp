@@ -268,6 +268,18 @@ class Reader {
         attr_raw(obj, name, H5T_NATIVE_LLONG, &x);
         return x;
     }
+    /// A flag as attr_bool (and h5py) writes it: an enum FALSE/TRUE on int8.
+    bool attr_flag(const char* obj, const char* name) const {
+        Handle a(open_attr(obj, name), H5Aclose);
+        Handle type(H5Aget_type(a), H5Tclose);
+        if (H5Tget_class(type) != H5T_ENUM)
+            fail(attr_field(obj, name), "is not a flag (true or false)");
+        check_one(a, obj, name);
+        signed char x = 0;
+        if (H5Aread(a, H5T_NATIVE_SCHAR, &x) < 0) fail(attr_field(obj, name), "cannot read");
+        if (x != 0 && x != 1) fail(attr_field(obj, name), "is neither false nor true");
+        return x != 0;
+    }
     unsigned long long attr_u64(const char* obj, const char* name) const {
         unsigned long long x = 0;
         attr_raw(obj, name, H5T_NATIVE_ULLONG, &x);
@@ -641,6 +653,12 @@ void write_packing(const std::string& path, const Packing& p) {
         w.attr(mat, "nu", p.material.nu);
         w.attr(mat, "mu", p.material.mu);
         w.attr(mat, "zeta", p.material.zeta);
+        // Variants of the tangential law: written only when not the paper's law.
+        if (!p.material.paper_tangential_law()) {
+            w.attr_bool(mat, "walton", p.material.walton);
+            w.attr_bool(mat, "rotate_T", p.material.rotate_T);
+            w.attr_bool(mat, "coulomb_total", p.material.coulomb_total);
+        }
         w.attr(mat, "pressure_target", p.pressure_target);
         w.attr(mat, "pressure_kPa", p.pressure_kPa);
 
@@ -742,6 +760,11 @@ Packing read_packing(const std::string& path) {
     p.material.nu = rd.attr("material", "nu");
     p.material.mu = rd.attr("material", "mu");
     p.material.zeta = rd.attr("material", "zeta");
+    if (rd.has_attr("material", "walton")) p.material.walton = rd.attr_flag("material", "walton");
+    if (rd.has_attr("material", "rotate_T"))
+        p.material.rotate_T = rd.attr_flag("material", "rotate_T");
+    if (rd.has_attr("material", "coulomb_total"))
+        p.material.coulomb_total = rd.attr_flag("material", "coulomb_total");
     p.pressure_target = rd.attr("material", "pressure_target");
     p.pressure_kPa = rd.attr("material", "pressure_kPa");
     if (!(p.material.kappa > 0.0)) rd.fail("material@kappa", "must be positive");

@@ -112,6 +112,9 @@ void set_material(Packing& p, const RecipeParams& q) {
     p.material.mu = q.mu;
     p.material.zeta = q.zeta;
     p.material.nu = q.nu;
+    p.material.walton = q.walton == "on";
+    p.material.rotate_T = q.transport == "rotate";
+    p.material.coulomb_total = q.coulomb_normal == "total";
     p.material.kappa = q.kappa_value();
     p.pressure_kPa = q.P_kPa;
     p.pressure_target = 1.0;
