@@ -136,12 +136,16 @@ Comparison compare(Isa isa, const Law& law, double dt, const std::vector<Case>& 
                        h.T.norm() >= law.mu * f.N_elastic * (1.0 - 1e-12);
         const Vec3 ref[] = {f.F, f.torque_i, f.torque_j, h.T, h.n};
         const Col cols[] = {Col::Fx, Col::Qix, Col::Qjx, Col::Tx, Col::nx};
+        // Without friction the force is the kernels' only output (lanes.hpp).
+        const bool all = law.mu > 0.0;
         int bad = 0;
-        for (int q = 0; q < 5; ++q)
+        for (int q = 0; q < (all ? 5 : 1); ++q)
             for (int a = 0; a < 3; ++a)
                 bad += !same_bits(ln.col(cols[q])[a * s + m], ref[q][a]);
-        bad += !same_bits(ln.col(Col::h)[m], h.h);
-        bad += !same_bits(ln.col(Col::sqrt_h)[m], h.sqrt_h);
+        if (all) {
+            bad += !same_bits(ln.col(Col::h)[m], h.h);
+            bad += !same_bits(ln.col(Col::sqrt_h)[m], h.sqrt_h);
+        }
         if (bad && out.first_bad < 0) out.first_bad = static_cast<int>(m);
         out.differing += bad;
     }

@@ -2,6 +2,7 @@
 // checkpoint and resume.
 #include "analysis/backbone.hpp"
 #include "contact/hertz_mindlin.hpp"
+#include "contact/overlaps.hpp"
 #include "contact/stress.hpp"
 #include "geometry/lattice.hpp"
 #include "io/packing_file.hpp"
@@ -200,6 +201,68 @@ Packing resume_matches(const protocol::RecipeParams& par, const std::string& tag
 TEST(Checkpoint, ResumedRunEndsBitForBitWhereUninterruptedEnds) {
     const protocol::Recipe rec = protocol::load_recipe("D");
     resume_matches(small_d(rec, 5), "paper");
+}
+
+TEST(FrictionlessHistories, WrittenWhenReadAreTheLastStepsGeometry) {
+    // The frictionless pass writes no contact history; the engine makes it when it is read.
+    // On a frictional packing (tangential forces in its contacts) run without friction, with
+    // frozen spheres, a sphere frozen mid-run and neighbour rebuilds on the way, the synced
+    // contacts must be what the overlaps of the final positions give (contacts_from_overlaps,
+    // an independent computation), with T = 0, except the contacts of two spheres frozen from
+    // the start: never evaluated, they keep their history as it was.
+    const protocol::Recipe rec = protocol::load_recipe("D");
+    Packing p;
+    protocol::run_recipe(rec, small_d(rec, 7), p, {});
+    ASSERT_GT(p.contacts.size(), 100u);
+    const std::vector<ContactState> seeded = p.contacts;
+    p.material.mu = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) // stir: contacts open, close, the list rebuilds
+        p.v[i] = Vec3(std::sin(1.0 * i), std::cos(2.0 * i), std::sin(3.0 * i + 1.0)) * 2e-3;
+    md::Modes modes;
+    modes.frozen.assign(p.size(), 0);
+    for (std::size_t i = 0; i < p.size(); i += 3)
+        modes.frozen[i] = 1;
+    const std::vector<char> frozen0 = modes.frozen;
+    md::Options o;
+    o.stress_control = false;
+    o.skin = 0.02;
+    md::Engine e(p, o, modes);
+    const int builds0 = e.neighbours().builds();
+    e.run(3000);
+    e.freeze(1);
+    e.run(3000);
+    EXPECT_GT(e.neighbours().builds(), builds0) << "the list should have been rebuilt";
+    e.sync_contacts();
+
+    Packing q = p;
+    contact::contacts_from_overlaps(q);
+    std::size_t kept = 0, fresh = 0;
+    for (const ContactState& c : p.contacts) {
+        if (frozen0[c.i] && frozen0[c.j]) { // never evaluated: the seeded history
+            const auto it = std::find_if(seeded.begin(), seeded.end(), [&](const ContactState& s) {
+                return std::min(s.i, s.j) == c.i && std::max(s.i, s.j) == c.j;
+            });
+            ASSERT_NE(it, seeded.end());
+            EXPECT_EQ(c.h, it->h);
+            EXPECT_EQ(c.T.norm(), it->T.norm());
+            kept += c.T.norm() > 0.0;
+            continue;
+        }
+        const auto it =
+            std::find_if(q.contacts.begin(), q.contacts.end(),
+                         [&](const ContactState& s) { return s.i == c.i && s.j == c.j; });
+        ASSERT_NE(it, q.contacts.end()) << "contact " << c.i << "-" << c.j << " does not overlap";
+        EXPECT_EQ(c.T, Vec3::Zero());
+        EXPECT_NEAR(c.h, it->h, 1e-15);
+        EXPECT_LT((c.n - it->n).norm(), 1e-15);
+        ++fresh;
+    }
+    std::size_t overlapping_evaluated = 0;
+    for (const ContactState& s : q.contacts)
+        overlapping_evaluated += !(frozen0[s.i] && frozen0[s.j]);
+    EXPECT_EQ(fresh, overlapping_evaluated) << "every overlapping evaluated pair is a contact";
+    EXPECT_GT(kept, 0u) << "some frozen pairs should carry a tangential force";
+    EXPECT_GT(fresh, 100u);
 }
 
 TEST(Checkpoint, AVariantTangentialLawIsStoredAndResumesAsItself) {

@@ -30,6 +30,9 @@ struct V3 {
     return {m ? a.x : b.x, m ? a.y : b.y, m ? a.z : b.z};
 }
 
+// Friction false (mu = 0): T is zero and the torques are not outputs; only F is computed and
+// stored (the spins, the old T, n, h are not read), with the same operations for F.
+template <bool Friction>
 void run_kernel(const LawConstants& c, double* base, unsigned long stride, int count) {
     auto col = [&](Col f) { return base + static_cast<unsigned long>(f) * stride; };
     double *dx = col(Col::dx), *vx = col(Col::vx), *wix = col(Col::wix), *wjx = col(Col::wjx);
@@ -42,8 +45,6 @@ void run_kernel(const LawConstants& c, double* base, unsigned long stride, int c
     for (int m = 0; m < count; m += W) {
         const V3 d{ld(dx + m), ld(dx + s1 + m), ld(dx + s2 + m)};
         const V3 vrel{ld(vx + m), ld(vx + s1 + m), ld(vx + s2 + m)};
-        const V3 wi{ld(wix + m), ld(wix + s1 + m), ld(wix + s2 + m)};
-        const V3 wj{ld(wjx + m), ld(wjx + s1 + m), ld(wjx + s2 + m)};
         const V Ri = ld(Ri_ + m), Rj = ld(Rj_ + m);
         const V sum = Ri + Rj;
         // contact::geometry
@@ -56,14 +57,16 @@ void run_kernel(const LawConstants& c, double* base, unsigned long stride, int c
         const V alpha = 2.0 * c.zeta * vsqrt(ld(meff_ + m) * kn);
         // evaluate_touching
         const V li = Ri - 0.5 * h, lj = Rj - 0.5 * h;
-        const V3 warm{li * wi.x + lj * wj.x, li * wi.y + lj * wj.y, li * wi.z + lj * wj.z};
-        const V3 wxn = cross(warm, n);
-        const V3 vc{vrel.x - wxn.x, vrel.y - wxn.y, vrel.z - wxn.z};
         const V hdot = -dot(vrel, n);
         const V N = N_el + alpha * hdot;
 
         V3 T{V{}, V{}, V{}};
-        if (c.friction) {
+        if constexpr (Friction) {
+            const V3 wi{ld(wix + m), ld(wix + s1 + m), ld(wix + s2 + m)};
+            const V3 wj{ld(wjx + m), ld(wjx + s1 + m), ld(wjx + s2 + m)};
+            const V3 warm{li * wi.x + lj * wj.x, li * wi.y + lj * wj.y, li * wi.z + lj * wj.z};
+            const V3 wxn = cross(warm, n);
+            const V3 vc{vrel.x - wxn.x, vrel.y - wxn.y, vrel.z - wxn.z};
             const V3 T0{ld(Tx + m), ld(Tx + s1 + m), ld(Tx + s2 + m)};
             const V3 n0{ld(nx + m), ld(nx + s1 + m), ld(nx + s2 + m)};
             const V h0 = ld(h_ + m), sqrt_h0 = ld(sqrt_h_ + m);
@@ -106,13 +109,22 @@ void run_kernel(const LawConstants& c, double* base, unsigned long stride, int c
                 T = scale(T2 > Tmax * Tmax ? slide : one, T);
             }
         }
-        st(Tx + m, T.x), st(Tx + s1 + m, T.y), st(Tx + s2 + m, T.z);
-        st(nx + m, n.x), st(nx + s1 + m, n.y), st(nx + s2 + m, n.z);
-        st(h_ + m, h), st(sqrt_h_ + m, sqrt_h);
         st(Fx + m, N * n.x + T.x), st(Fx + s1 + m, N * n.y + T.y), st(Fx + s2 + m, N * n.z + T.z);
-        const V3 nxT = cross(n, T);
-        const V mli = -li, mlj = -lj;
-        st(Qix + m, mli * nxT.x), st(Qix + s1 + m, mli * nxT.y), st(Qix + s2 + m, mli * nxT.z);
-        st(Qjx + m, mlj * nxT.x), st(Qjx + s1 + m, mlj * nxT.y), st(Qjx + s2 + m, mlj * nxT.z);
+        if constexpr (Friction) {
+            st(Tx + m, T.x), st(Tx + s1 + m, T.y), st(Tx + s2 + m, T.z);
+            st(nx + m, n.x), st(nx + s1 + m, n.y), st(nx + s2 + m, n.z);
+            st(h_ + m, h), st(sqrt_h_ + m, sqrt_h);
+            const V3 nxT = cross(n, T);
+            const V mli = -li, mlj = -lj;
+            st(Qix + m, mli * nxT.x), st(Qix + s1 + m, mli * nxT.y), st(Qix + s2 + m, mli * nxT.z);
+            st(Qjx + m, mlj * nxT.x), st(Qjx + s1 + m, mlj * nxT.y), st(Qjx + s2 + m, mlj * nxT.z);
+        }
     }
+}
+
+void run_kernel(const LawConstants& c, double* base, unsigned long stride, int count) {
+    if (c.friction)
+        run_kernel<true>(c, base, stride, count);
+    else
+        run_kernel<false>(c, base, stride, count);
 }

@@ -71,19 +71,20 @@ Engine::Engine(Packing& p, const Options& o, Modes modes)
     virial_blocks_.assign((n + kVirialBlock - 1) / kVirialBlock, Eigen::Matrix3d::Zero());
     list_.build(p.cell, p.r, p.R, o.skin);
     list_.seed_history(p.contacts);
+    active_.resize(list_.pairs());
+    for (std::size_t k = 0; k < list_.pairs(); ++k)
+        active_[k] = list_.hist[k].h != 0.0 ? kLive : 0;
     after_build();
 }
 
 void Engine::freeze(std::size_t i) {
+    make_lazy_histories(); // a pair of two frozen spheres keeps its history as it is now
     if (modes_.frozen.empty()) modes_.frozen.assign(p_.size(), 0);
     modes_.frozen.at(i) = 1;
 }
 
 void Engine::after_build() {
     const std::size_t np = list_.pairs();
-    active_.resize(np);
-    for (std::size_t k = 0; k < np; ++k)
-        active_[k] = list_.hist[k].h != 0.0;
     pair_row_.resize(np);
     for (std::size_t i = 0; i + 1 < list_.start.size(); ++i)
         std::fill(pair_row_.begin() + list_.start[i], pair_row_.begin() + list_.start[i + 1],
@@ -165,6 +166,39 @@ void Engine::assign_writers() {
     }
 }
 
+namespace {
+/// The branch vector of the nearest image, as pass 1 computes it (touching.hpp: the vector
+/// pass gives the same bits).
+inline Vec3 nearest_image(Vec3 d, const Vec3& L, const Vec3& half) {
+    for (int a = 0; a < 3; ++a) { // rare and well predicted: pairs across the boundary
+        if (d[a] > half[a])
+            d[a] -= L[a];
+        else if (d[a] < -half[a])
+            d[a] += L[a];
+    }
+    return d;
+}
+} // namespace
+
+void Engine::make_lazy_histories() {
+    // The frictionless pass writes no history (kLazy): T is zero and n, h, sqrt h are those of
+    // the geometry of the last evaluation, i.e. of the positions now (nothing moved since), by
+    // the same operations as the kernel (contact::geometry: the same bits).
+    const Vec3 L = p_.cell.L, half = 0.5 * L;
+    for (std::size_t k = 0; k < active_.size(); ++k) {
+        if (active_[k] != kLazy) continue;
+        const int i = pair_row_[k], j = list_.nbr[k];
+        const Vec3 d = nearest_image(p_.r[j] - p_.r[i], L, half);
+        const contact::Geometry g = contact::geometry(law_, d, p_.R[i] + p_.R[j], 1.0, 1.0);
+        contact::History& hk = list_.hist[k];
+        hk.T = Vec3::Zero();
+        hk.n = g.n;
+        hk.h = g.h;
+        hk.sqrt_h = g.sqrt_h;
+        active_[k] = kLive;
+    }
+}
+
 void Engine::find_touching(int i0, int i1, Touching& buf) {
     const Vec3 L = p_.cell.L, half = 0.5 * L;
     const Vec3* r = p_.r.data();
@@ -210,13 +244,7 @@ void Engine::find_touching(int i0, int i1, Touching& buf) {
         const bool i_frozen = fz && fz[i];
         for (int k = start[i]; k < start[i + 1]; ++k) {
             const int j = nbr[k];
-            Vec3 d = r[j] - ri;
-            for (int a = 0; a < 3; ++a) { // rare and well predicted: pairs across the boundary
-                if (d[a] > half[a])
-                    d[a] -= L[a];
-                else if (d[a] < -half[a])
-                    d[a] += L[a];
-            }
+            const Vec3 d = nearest_image(r[j] - ri, L, half);
             const double c = Ri + R[j];
             const bool touching = (d.squaredNorm() < c * c) & (allow_new | (active[k] != 0));
             // Branch-free compaction: always write, advance only when touching.
@@ -315,15 +343,22 @@ void Engine::contact_pass(Touching& buf) {
                 W.setZero();
                 block = i / kVirialBlock;
             }
-            contact::History& hk = hist[k];
-            hk.T = Vec3(Tx[m], Tx[s1 + m], Tx[s2 + m]);
-            hk.n = Vec3(nx[m], nx[s1 + m], nx[s2 + m]);
-            hk.h = hh[m];
-            hk.sqrt_h = sqrt_h[m];
-            active_[k] = 1;
+            if constexpr (Friction) {
+                contact::History& hk = hist[k];
+                hk.T = Vec3(Tx[m], Tx[s1 + m], Tx[s2 + m]);
+                hk.n = Vec3(nx[m], nx[s1 + m], nx[s2 + m]);
+                hk.h = hh[m];
+                hk.sqrt_h = sqrt_h[m];
+                active_[k] = kLive;
+            } else {
+                active_[k] = kLazy; // made when read (make_lazy_histories)
+            }
             const Vec3 F(Fx[m], Fx[s1 + m], Fx[s2 + m]);
-            const Vec3 Qi(Qix[m], Qix[s1 + m], Qix[s2 + m]);
-            const Vec3 Qj(Qjx[m], Qjx[s1 + m], Qjx[s2 + m]);
+            Vec3 Qi, Qj;
+            if constexpr (Friction) {
+                Qi = Vec3(Qix[m], Qix[s1 + m], Qix[s2 + m]);
+                Qj = Vec3(Qjx[m], Qjx[s1 + m], Qjx[s2 + m]);
+            }
             if constexpr (Scatter) {
                 force_[i] -= F;
                 force_[j] += F;
@@ -511,7 +546,7 @@ void Engine::step_one() {
     const Vec3 ratio = drift_cell();
     drift(0, n, ratio);
     if (list_.needs_rebuild(p_.cell, p_.r)) {
-        list_.build(p_.cell, p_.r, p_.R, opt_.skin);
+        list_.build(p_.cell, p_.r, p_.R, opt_.skin, &active_);
         after_build();
     }
     compute_forces();
@@ -552,7 +587,7 @@ void Engine::run_threads(long steps) {
 #pragma omp single
                 {
                     try {
-                        list_.build(p_.cell, p_.r, p_.R, opt_.skin);
+                        list_.build(p_.cell, p_.r, p_.R, opt_.skin, &active_);
                         after_build();
                     } catch (...) {
                         error = std::current_exception();
@@ -611,6 +646,7 @@ void Engine::run_threads(long steps) {
 }
 
 void Engine::sync_contacts() {
+    make_lazy_histories();
     p_.contacts.clear();
     const int n = static_cast<int>(p_.size());
     for (int i = 0; i < n; ++i)

@@ -154,12 +154,18 @@ class Engine {
     /// Per sphere: where its writer sums (itself, or the writer's block past n in force_);
     /// per thread: its block [halo_begin_, halo_end_).
     std::vector<int> slot_, halo_begin_, halo_end_;
-    std::vector<unsigned char> active_; ///< per listed pair: history h != 0
-    std::vector<int> pair_row_;         ///< per listed pair: its i
-    std::vector<Vec3> vmid_sphere_;     ///< per sphere: mid-step velocity (threads > 1)
-    std::vector<char> over_;            ///< per thread: its spheres need a rebuild
-    std::vector<Touching> touching_;    ///< per thread
-    std::vector<int> bounds_;           ///< per-thread ranges of i, block aligned
+    /// Per listed pair: 0, not touching at the last evaluation; kLive, touching, its history in
+    /// list_.hist; kLazy, touching, evaluated by the frictionless pass, which writes no history
+    /// (T is zero, n and h follow from the positions): make_lazy_histories() writes it before
+    /// anything reads it (sync_contacts, freeze). Carried across rebuilds with the histories.
+    std::vector<unsigned char> active_;
+    static constexpr unsigned char kLive = 1, kLazy = 2;
+    void make_lazy_histories();
+    std::vector<int> pair_row_;      ///< per listed pair: its i
+    std::vector<Vec3> vmid_sphere_;  ///< per sphere: mid-step velocity (threads > 1)
+    std::vector<char> over_;         ///< per thread: its spheres need a rebuild
+    std::vector<Touching> touching_; ///< per thread
+    std::vector<int> bounds_;        ///< per-thread ranges of i, block aligned
     /// The virial is summed per block of kVirialBlock rows (in pair order), then the blocks
     /// in order: the same bits for any thread partition aligned to blocks.
     static constexpr int kVirialBlock = 64;

@@ -5,11 +5,12 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <stdexcept>
 
 namespace granpack {
 
 void VerletList::build(const Cell& cell, const std::vector<Vec3>& r, const std::vector<double>& R,
-                       double skin) {
+                       double skin, std::vector<unsigned char>* carried) {
     const int n = static_cast<int>(r.size());
     double rmax = 0.0;
     for (double x : R)
@@ -33,7 +34,10 @@ void VerletList::build(const Cell& cell, const std::vector<Vec3>& r, const std::
     }
     std::vector<int> new_nbr(new_start[n]);
     std::vector<contact::History> new_hist(new_start[n]);
+    std::vector<unsigned char> new_carried(carried ? new_start[n] : 0);
     const bool have_old = static_cast<int>(start.size()) == n + 1;
+    if (carried && have_old && carried->size() != nbr.size())
+        throw std::invalid_argument("VerletList::build: carried data of another list");
     for (int i = 0; i < n; ++i) {
         int k = new_start[i];
         int o = have_old ? start[i] : 0;
@@ -42,13 +46,17 @@ void VerletList::build(const Cell& cell, const std::vector<Vec3>& r, const std::
             new_nbr[k] = j;
             while (o < oend && nbr[o] < j)
                 ++o; // both rows sorted by j: merge
-            if (o < oend && nbr[o] == j) new_hist[k] = hist[o];
+            if (o < oend && nbr[o] == j) {
+                new_hist[k] = hist[o];
+                if (carried) new_carried[k] = (*carried)[o];
+            }
             ++k;
         }
     }
     start.swap(new_start);
     nbr.swap(new_nbr);
     hist.swap(new_hist);
+    if (carried) carried->swap(new_carried);
     in_start.assign(n + 1, 0);
     for (int j : nbr)
         ++in_start[j + 1];

@@ -16,10 +16,11 @@ namespace granpack {
 class VerletList {
   public:
     /// Build from scratch by the periodic pair search (geometry/pair_search.hpp), keeping the
-    /// history of the pairs that were already listed. A packing's stored contact histories
+    /// history of the pairs that were already listed, and, if `carried` is given, its per-pair
+    /// byte the same way (0 for a pair new to the list). A packing's stored contact histories
     /// are loaded once, after the first build, by seed_history.
     void build(const Cell& cell, const std::vector<Vec3>& r, const std::vector<double>& R,
-               double skin);
+               double skin, std::vector<unsigned char>* carried = nullptr);
     /// Load contact histories (T, n, h, N) from a packing's contact list.
     void seed_history(const std::vector<ContactState>& contacts);
     /// True when some pair not listed could now be in contact: the largest scaled
