@@ -314,13 +314,7 @@ TEST(Objectivity, ProjectedTransportLosesTUnderRotation) {
     const double h = 1e-4, dt = 1e-4;
     const Vec3 n0(1, 0, 0), Omega(0, 0, 10.0);
     contact::History hist;
-    contact::PairState s;
-    s.Ri = s.Rj = 0.5;
-    s.meff = 0.5;
-    s.sqrt_Rstar = 0.5;
-    s.omega_i = s.omega_j = Vec3::Zero();
-    s.d = (1.0 - h) * n0;
-    s.vrel = Vec3(0, 0, 0.05);
+    contact::PairState s = static_pair(h, n0, Vec3(0, 0, 0.05));
     for (int k = 0; k < 100; ++k)
         contact::evaluate(law, s, dt, hist);
     const double T0 = hist.T.norm();
@@ -364,13 +358,7 @@ TEST(Objectivity, RigidRotationKeepsForcesAndTurnsT) {
     // Load tangentially first (sticking), without rotation.
     Vec3 vt = Vec3(1, 0, 0) - Vec3(1, 0, 0).dot(n0) * n0;
     vt *= 0.05;
-    contact::PairState s;
-    s.Ri = s.Rj = 0.5;
-    s.meff = 0.5;
-    s.sqrt_Rstar = 0.5;
-    s.omega_i = s.omega_j = Vec3::Zero();
-    s.d = (1.0 - h) * n0;
-    s.vrel = vt;
+    contact::PairState s = static_pair(h, n0, vt);
     for (int k = 0; k < 100; ++k)
         contact::evaluate(law, s, dt, hist);
     s.vrel.setZero();
