@@ -41,8 +41,8 @@ Isa kernel_isa();
 
 /// The law (geometry + evaluate_touching) on contacts [0, count) of `lanes`, over time step dt.
 /// Precondition: every contact touching, the history columns those of the pair. Outputs: F, the
-/// torques and the new history (T, n, h, sqrt h); without friction (law.mu == 0) only F, the
-/// other columns are left as they are (the spins and old history are not read either).
+/// torques and the new history (T, n, h, sqrt h); without friction (law.mu == 0) only F (the
+/// vector kernels leave the other columns as they were, and read no spins or old history).
 void evaluate_lanes(Isa isa, const Law& law, double dt, Lanes& lanes, int count);
 
 } // namespace granpack::contact

@@ -189,6 +189,7 @@ void Engine::make_lazy_histories() {
         if (active_[k] != kLazy) continue;
         const int i = pair_row_[k], j = list_.nbr[k];
         const Vec3 d = nearest_image(p_.r[j] - p_.r[i], L, half);
+        // (m_eff and sqrt R* enter only K_N and the viscosity, not read here.)
         const contact::Geometry g = contact::geometry(law_, d, p_.R[i] + p_.R[j], 1.0, 1.0);
         contact::History& hk = list_.hist[k];
         hk.T = Vec3::Zero();
