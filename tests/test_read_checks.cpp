@@ -187,6 +187,28 @@ TEST(ReadChecks, DatasetOfHigherRankIsRefused) {
 }
 
 // Defect 7: integer fields stored as floats were truncated without a word.
+TEST(ReadChecks, TangentialLawFlagsAreFlags) {
+    // material@walton and the other variant flags are optional; present, they must be one
+    // true or false, not a number or an array of them (an array read into one flag).
+    expect_error(
+        forged("walton_double.h5",
+               [](hid_t f) { replace_attr(f, "material", "walton", H5T_NATIVE_DOUBLE, {}, 1.0); }),
+        {"material@walton", "not a flag"});
+    expect_error(forged("rotate_array.h5",
+                        [](hid_t f) {
+                            replace_attr(f, "material", "rotate_T", H5T_NATIVE_LLONG, {64}, 1.0);
+                        }),
+                 {"material@rotate_T", "64 values"});
+    Packing p = small();
+    p.material.coulomb_total = true;
+    const std::string path = tmp("variant.h5");
+    io::write_packing(path, p);
+    const Packing q = io::read_packing(path);
+    EXPECT_TRUE(q.material.coulomb_total);
+    EXPECT_TRUE(q.material.walton);
+    EXPECT_TRUE(q.material.rotate_T);
+}
+
 TEST(ReadChecks, IntegerFieldStoredAsFloatIsRefused) {
     expect_error(
         forged("steps_float.h5",

@@ -268,18 +268,6 @@ class Reader {
         attr_raw(obj, name, H5T_NATIVE_LLONG, &x);
         return x;
     }
-    /// A flag as attr_bool (and h5py) writes it: an enum FALSE/TRUE on int8.
-    bool attr_flag(const char* obj, const char* name) const {
-        Handle a(open_attr(obj, name), H5Aclose);
-        Handle type(H5Aget_type(a), H5Tclose);
-        if (H5Tget_class(type) != H5T_ENUM)
-            fail(attr_field(obj, name), "is not a flag (true or false)");
-        check_one(a, obj, name);
-        signed char x = 0;
-        if (H5Aread(a, H5T_NATIVE_SCHAR, &x) < 0) fail(attr_field(obj, name), "cannot read");
-        if (x != 0 && x != 1) fail(attr_field(obj, name), "is neither false nor true");
-        return x != 0;
-    }
     unsigned long long attr_u64(const char* obj, const char* name) const {
         unsigned long long x = 0;
         attr_raw(obj, name, H5T_NATIVE_ULLONG, &x);
@@ -338,11 +326,13 @@ class Reader {
         case H5T_STRING:
             return attr_string(obj.c_str(), name.c_str());
         case H5T_ENUM: {
+            check_one(a, obj.c_str(), name.c_str()); // one value: it is read into one variable
             signed char x = 0;
             if (H5Aread(a, H5T_NATIVE_SCHAR, &x) < 0) fail(field, "cannot read");
             return x != 0;
         }
         case H5T_INTEGER:
+            check_one(a, obj.c_str(), name.c_str());
             if (H5Tget_sign(type) == H5T_SGN_NONE) {
                 unsigned long long x = 0;
                 if (H5Aread(a, H5T_NATIVE_ULLONG, &x) < 0) fail(field, "cannot read");
@@ -369,6 +359,12 @@ class Reader {
         default:
             fail(field, "is not a string, flag, integer or real");
         }
+    }
+    /// A flag as attr_bool (and h5py) writes it, read by value().
+    bool attr_flag(const char* obj, const char* name) const {
+        const ProvenanceValue v = value(obj, name);
+        if (const bool* b = std::get_if<bool>(&v)) return *b;
+        fail(attr_field(obj, name), "is not a flag (true or false)");
     }
     bool has_attr(const char* obj, const char* name) const {
         return H5Aexists_by_name(file_, obj, name, H5P_DEFAULT) > 0;

@@ -103,6 +103,8 @@ class Engine {
     /// the owner of the sphere (threads > 1; see defer_ below).
     void assign_writers();
     void add_deferred(int s0, int s1);
+    /// Writes the histories of the kLazy pairs (active_) from the positions.
+    void make_lazy_histories();
     void after_build();
     /// Pass 1 over the listed pairs of rows [i0, i1): nearest image and distance only;
     /// compacts the touching pairs into `buf` and forgets the history of pairs that opened.
@@ -160,7 +162,6 @@ class Engine {
     /// anything reads it (sync_contacts, freeze). Carried across rebuilds with the histories.
     std::vector<unsigned char> active_;
     static constexpr unsigned char kLive = 1, kLazy = 2;
-    void make_lazy_histories();
     std::vector<int> pair_row_;      ///< per listed pair: its i
     std::vector<Vec3> vmid_sphere_;  ///< per sphere: mid-step velocity (threads > 1)
     std::vector<char> over_;         ///< per thread: its spheres need a rebuild
