@@ -486,7 +486,7 @@ void read_provenance_v1(const Reader& rd, const std::string& path, Packing& p) {
     try {
         params = nlohmann::json::parse(rd.attr_string("/", "parameters"));
         log = nlohmann::json::parse(rd.attr_string("/", "stage_log"));
-    } catch (const nlohmann::json::parse_error& e) {
+    } catch (const nlohmann::json::exception& e) { // parse_error, or out_of_range (1e999)
         throw FileError(path + ": field '@parameters' or '@stage_log': not JSON: " + e.what());
     }
     // A damaged file may hold any JSON here (the fuzzer found a stage whose "kind" was a
@@ -585,7 +585,7 @@ void read_series(const Reader& rd, Packing& p) {
         nlohmann::json reports;
         try {
             reports = nlohmann::json::parse(raw.begin(), raw.end());
-        } catch (const nlohmann::json::parse_error& e) {
+        } catch (const nlohmann::json::exception& e) { // parse_error, or out_of_range (1e999)
             rd.fail(rp, std::string("not JSON: ") + e.what());
         }
         if (!reports.is_array() || reports.size() != static_cast<std::size_t>(steps))
