@@ -337,13 +337,7 @@ void Engine::contact_pass(Touching& buf) {
         // Write back in pair order: histories, then forces exactly as the scalar loop added
         // them (engine.hpp: the summation order per sphere is part of the results' bits).
         for (int m = 0; m < nc; ++m) {
-            const int k = ck[m], i = ci[m];
-            const int j = nbr[k];
-            if (i / kVirialBlock != block) {
-                virial_blocks_[block] = W;
-                W.setZero();
-                block = i / kVirialBlock;
-            }
+            const int k = ck[m];
             if constexpr (Friction) {
                 contact::History& hk = hist[k];
                 hk.T = Vec3(Tx[m], Tx[s1 + m], Tx[s2 + m]);
@@ -354,20 +348,38 @@ void Engine::contact_pass(Touching& buf) {
             } else {
                 active_[k] = kLazy; // made when read (make_lazy_histories)
             }
-            const Vec3 F(Fx[m], Fx[s1 + m], Fx[s2 + m]);
-            Vec3 Qi, Qj;
-            if constexpr (Friction) {
-                Qi = Vec3(Qix[m], Qix[s1 + m], Qix[s2 + m]);
-                Qj = Vec3(Qjx[m], Qjx[s1 + m], Qjx[s2 + m]);
-            }
-            if constexpr (Scatter) {
-                force_[i] -= F;
-                force_[j] += F;
-                if constexpr (Friction) {
-                    torque_[i] += Qi;
-                    torque_[j] += Qj;
+        }
+        auto load3 = [&](const double* c, int m) { return Vec3(c[m], c[s1 + m], c[s2 + m]); };
+        if constexpr (Scatter) {
+            // One row at a time, the row sphere's sums held in registers: the pairs of row i
+            // have j > i, so nothing else adds to force_[i] or torque_[i] while they are
+            // added, and the sums are the same operations in the same order.
+            for (int m = 0; m < nc;) {
+                const int i = ci[m];
+                Vec3 Fi = force_[i], Qi = torque_[i];
+                for (; m < nc && ci[m] == i; ++m) {
+                    const int j = nbr[ck[m]];
+                    const Vec3 F = load3(Fx, m);
+                    Fi -= F;
+                    force_[j] += F;
+                    if constexpr (Friction) {
+                        Qi += load3(Qix, m);
+                        torque_[j] += load3(Qjx, m);
+                    }
                 }
-            } else { // threads: engine.hpp, defer_
+                force_[i] = Fi;
+                if constexpr (Friction) torque_[i] = Qi;
+            }
+        } else {
+            for (int m = 0; m < nc; ++m) { // threads: engine.hpp, defer_
+                const int k = ck[m], i = ci[m];
+                const int j = nbr[k];
+                const Vec3 F = load3(Fx, m);
+                Vec3 Qi, Qj;
+                if constexpr (Friction) {
+                    Qi = load3(Qix, m);
+                    Qj = load3(Qjx, m);
+                }
                 const unsigned d = defer_[k];
                 if ((d & 1u) == 0) {
                     force_[slot_[i]] -= F;
@@ -385,7 +397,31 @@ void Engine::contact_pass(Touching& buf) {
                     }
                 }
             }
-            W.noalias() += F * Vec3(cdx[m], cdy[m], cdz[m]).transpose();
+        }
+        // The virial, W += F d^T per pair in pair order within a block of rows, its nine sums
+        // held in registers (a run of the chunk at a time that stays in one block).
+        for (int m0 = 0; m0 < nc;) {
+            const int b = ci[m0] / kVirialBlock;
+            if (b != block) {
+                virial_blocks_[block] = W;
+                W.setZero();
+                block = b;
+            }
+            int m1 = m0 + 1;
+            while (m1 < nc && ci[m1] / kVirialBlock == b)
+                ++m1;
+            double w00 = W(0, 0), w01 = W(0, 1), w02 = W(0, 2);
+            double w10 = W(1, 0), w11 = W(1, 1), w12 = W(1, 2);
+            double w20 = W(2, 0), w21 = W(2, 1), w22 = W(2, 2);
+            for (int m = m0; m < m1; ++m) {
+                const double f0 = Fx[m], f1 = Fx[s1 + m], f2 = Fx[s2 + m];
+                const double d0 = cdx[m], d1 = cdy[m], d2 = cdz[m];
+                w00 += f0 * d0, w01 += f0 * d1, w02 += f0 * d2;
+                w10 += f1 * d0, w11 += f1 * d1, w12 += f1 * d2;
+                w20 += f2 * d0, w21 += f2 * d1, w22 += f2 * d2;
+            }
+            W << w00, w01, w02, w10, w11, w12, w20, w21, w22;
+            m0 = m1;
         }
     }
     if (count > 0) virial_blocks_[block] = W;
@@ -490,6 +526,9 @@ void Engine::kick(int i0, int i1, Eigen::Matrix3d& mvv, const char* pick, char w
     const std::vector<Vec3>& external_force = modes_.external_force;
     const bool has_frozen = !frozen.empty();
     const bool has_external = !external_force.empty();
+    // The sum in a local (registers, not a chain through memory), the same additions in order.
+    Eigen::Matrix3d acc;
+    if constexpr (!PerSphere) acc = mvv;
     for (int i = i0; i < i1; ++i) {
         if (pick != nullptr && pick[i] != want) continue;
         const double m = p_.mass(i);
@@ -509,8 +548,9 @@ void Engine::kick(int i0, int i1, Eigen::Matrix3d& mvv, const char* pick, char w
             vmid_sphere_[i] = vmid; // thread 0 forms m v v^T in sphere order
 
         else
-            mvv.noalias() += m * vmid * vmid.transpose();
+            acc.noalias() += m * vmid * vmid.transpose();
     }
+    if constexpr (!PerSphere) mvv = acc;
 }
 
 void Engine::finish_step(const Eigen::Matrix3d& mvv) {
