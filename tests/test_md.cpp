@@ -265,6 +265,57 @@ TEST(FrictionlessHistories, WrittenWhenReadAreTheLastStepsGeometry) {
     EXPECT_GT(fresh, 100u);
 }
 
+TEST(Rebuilds, TheDisplacementBoundSkipsOnlyTestsThatWouldSayNo) {
+    // run(N) tests the list exactly only when the engine's bound on the displacements since
+    // the build does not rule a rebuild out; run(1) starts each step from an unknown bound,
+    // i.e. tests exactly every step. Rebuilding at other steps, or missing one, shows in the
+    // number of builds; a missed one also in the forces (a touching pair not listed). Spheres
+    // of mixed speeds (three of them fast), some frozen, the cell expanding then shrinking
+    // under stress control, one and two threads.
+    const protocol::Recipe rec = protocol::load_recipe("D");
+    Packing base;
+    protocol::run_recipe(rec, small_d(rec, 11), base, {});
+    md::Modes modes;
+    modes.frozen.assign(base.size(), 0);
+    for (std::size_t i = 0; i < base.size(); i += 5)
+        modes.frozen[i] = 1;
+    md::Options o;
+    o.skin = 0.05;
+    o.cell_mass_factor = 0.05; // a light cell: it moves a lot
+    auto run = [&](int threads, bool step_by_step) {
+        Packing p = base;
+        o.threads = threads;
+        md::Engine e(p, o, modes);
+        for (int block = 0; block < 40; ++block) {
+            // Stirred again every 200 steps (the contacts' damping stops it), the cell pulled
+            // out and pushed in by turns.
+            for (std::size_t i = 0; i < p.size(); ++i)
+                p.v[i] = Vec3(std::sin(1.7 * i + block), std::cos(0.3 * i * block),
+                              std::sin(2.1 * i + 0.5)) *
+                         (i % 37 == static_cast<std::size_t>(block) ? 0.5 : 2e-2);
+            p.pressure_target = block % 4 < 2 ? 0.2 : 5.0;
+            if (step_by_step)
+                for (int s = 0; s < 200; ++s)
+                    e.run(1);
+            else
+                e.run(200);
+        }
+        return std::make_pair(p, e.neighbours().builds());
+    };
+    const auto [exact, exact_builds] = run(1, true);
+    EXPECT_GT(exact_builds, 20) << "the test should make the list rebuild often";
+    EXPECT_NE(exact.cell.L, base.cell.L);
+    for (const int threads : {1, 2}) {
+        const auto [bounded, builds] = run(threads, false);
+        EXPECT_EQ(builds, exact_builds) << threads << " thread(s)";
+        for (std::size_t i = 0; i < base.size(); ++i) {
+            ASSERT_EQ(bounded.r[i], exact.r[i]) << "sphere " << i << ", " << threads;
+            ASSERT_EQ(bounded.v[i], exact.v[i]) << "sphere " << i << ", " << threads;
+            ASSERT_EQ(bounded.omega[i], exact.omega[i]) << "sphere " << i << ", " << threads;
+        }
+    }
+}
+
 TEST(Checkpoint, AVariantTangentialLawIsStoredAndResumesAsItself) {
     // The variants of the tangential law travel with the packing (file and checkpoint), and
     // they change the dynamics: the final state is not the paper law's.

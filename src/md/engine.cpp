@@ -496,16 +496,18 @@ Vec3 Engine::drift_cell() {
     return ratio;
 }
 
-void Engine::drift(int i0, int i1, const Vec3& ratio) {
+double Engine::drift(int i0, int i1, const Vec3& ratio) {
     // s += dt s'. In physical storage r = L s and v = L s'.
     const Cell& cell = p_.cell;
     const std::vector<char>& frozen = modes_.frozen;
     const bool has_frozen = !frozen.empty();
+    double vmax2 = 0.0;
     for (int i = i0; i < i1; ++i) {
         if (has_frozen && frozen[i]) {
             p_.r[i] = ratio.cwiseProduct(p_.r[i]);
             continue;
         }
+        vmax2 = std::max(vmax2, p_.v[i].squaredNorm());
         Vec3 ri = ratio.cwiseProduct(p_.r[i] + dt_ * p_.v[i]);
         for (int a = 0; a < 3; ++a) {
             if (ri[a] >= cell.L[a])
@@ -516,6 +518,22 @@ void Engine::drift(int i0, int i1, const Vec3& ratio) {
         p_.r[i] = ri;
         p_.v[i] = ratio.cwiseProduct(p_.v[i]);
     }
+    return vmax2;
+}
+
+bool Engine::rebuild_due(int t, int i0, int i1, const Vec3& ratio, double vmax2) {
+    // The displacement D = L (s - s0) of a sphere becomes ratio (D + dt v) in a step (drift():
+    // scaled positions move by dt v / L, and the new cell measures them), so |D| grows at most
+    // to max(ratio) (|D| + dt |v|). The relative and absolute margins cover the round-off of
+    // the positions' scaling (~1e-15 a a step) and of this bound; a NaN goes to the exact test.
+    double& bound = disp_bound_[t];
+    const double stretch = std::max({ratio[0], ratio[1], ratio[2]});
+    bound = stretch * (bound + dt_ * std::sqrt(vmax2)) * (1.0 + 1e-10) + 1e-13;
+    if (bound <= list_.allowed_displacement(p_.cell, p_.size())) return false;
+    double largest2 = 0.0;
+    if (list_.needs_rebuild(p_.cell, p_.r, i0, i1, &largest2)) return true;
+    bound = std::sqrt(largest2) * (1.0 + 1e-10) + 1e-13;
+    return false;
 }
 
 template <bool PerSphere>
@@ -578,6 +596,7 @@ void Engine::run(long steps) {
         run_threads(steps);
         return;
     }
+    disp_bound_.assign(1, std::numeric_limits<double>::infinity());
     for (long s = 0; s < steps; ++s)
         step_one();
 }
@@ -585,10 +604,11 @@ void Engine::run(long steps) {
 void Engine::step_one() {
     const int n = static_cast<int>(p_.size());
     const Vec3 ratio = drift_cell();
-    drift(0, n, ratio);
-    if (list_.needs_rebuild(p_.cell, p_.r)) {
+    const double vmax2 = drift(0, n, ratio);
+    if (rebuild_due(0, 0, n, ratio, vmax2)) {
         list_.build(p_.cell, p_.r, p_.R, opt_.skin, &active_);
         after_build();
+        disp_bound_[0] = 0.0;
     }
     compute_forces();
     Eigen::Matrix3d mvv = Eigen::Matrix3d::Zero();
@@ -610,6 +630,7 @@ void Engine::run_threads(long steps) {
     const int nt = opt_.threads;
     vmid_sphere_.resize(n);
     over_.assign(nt, 0);
+    disp_bound_.assign(nt, std::numeric_limits<double>::infinity());
     Vec3 ratio = drift_cell();
     std::exception_ptr error;
     bool stop = false;
@@ -620,8 +641,8 @@ void Engine::run_threads(long steps) {
         for (long s = 0; s < steps; ++s) {
             {
                 const int a = bounds_[t], b = bounds_[t + 1];
-                drift(a, b, ratio);
-                over_[t] = list_.needs_rebuild(p_.cell, p_.r, a, b);
+                const double vmax2 = drift(a, b, ratio);
+                over_[t] = rebuild_due(t, a, b, ratio, vmax2);
             }
 #pragma omp barrier
             if (std::any_of(over_.begin(), over_.end(), [](char c) { return c != 0; })) {
@@ -630,6 +651,7 @@ void Engine::run_threads(long steps) {
                     try {
                         list_.build(p_.cell, p_.r, p_.R, opt_.skin, &active_);
                         after_build();
+                        std::fill(disp_bound_.begin(), disp_bound_.end(), 0.0);
                     } catch (...) {
                         error = std::current_exception();
                         stop = true;

@@ -90,7 +90,12 @@ class Engine {
     void compute_forces();
     /// The parts of a step, shared by step_one() and run_threads() (threads > 1).
     Vec3 drift_cell();
-    void drift(int i0, int i1, const Vec3& ratio);
+    /// Returns the largest |v|^2 of the moving spheres it drifted (the v it moved them by).
+    double drift(int i0, int i1, const Vec3& ratio);
+    /// Whether the list needs a rebuild for spheres [i0, i1) after a drift by `ratio` with
+    /// speeds up to sqrt(vmax2): thread t's bound on their displacement (disp_bound_) decides
+    /// when it can, the list's own test (VerletList::needs_rebuild) when it cannot.
+    bool rebuild_due(int t, int i0, int i1, const Vec3& ratio, double vmax2);
     /// Spheres [i0, i1), or those of them with pick[i] == want.
     template <bool PerSphere>
     void kick(int i0, int i1, Eigen::Matrix3d& mvv, const char* pick = nullptr, char want = 0);
@@ -162,9 +167,16 @@ class Engine {
     /// anything reads it (sync_contacts, freeze). Carried across rebuilds with the histories.
     std::vector<unsigned char> active_;
     static constexpr unsigned char kLive = 1, kLazy = 2;
-    std::vector<int> pair_row_;      ///< per listed pair: its i
-    std::vector<Vec3> vmid_sphere_;  ///< per sphere: mid-step velocity (threads > 1)
-    std::vector<char> over_;         ///< per thread: its spheres need a rebuild
+    std::vector<int> pair_row_;     ///< per listed pair: its i
+    std::vector<Vec3> vmid_sphere_; ///< per sphere: mid-step velocity (threads > 1)
+    std::vector<char> over_;        ///< per thread: its spheres need a rebuild
+    /// Per thread: an upper bound on its spheres' displacements since the list was built, as
+    /// VerletList::needs_rebuild measures them (0 after a build, infinite at the start of run():
+    /// positions may have been changed between runs). Each step it grows by the largest speed
+    /// times dt and by the cell's stretch, plus margins far above round-off; while it is below
+    /// the allowed displacement no sphere can be over it and the exact test is skipped. The
+    /// rebuilds therefore happen at exactly the steps they did with the exact test every step.
+    std::vector<double> disp_bound_;
     std::vector<Touching> touching_; ///< per thread
     std::vector<int> bounds_;        ///< per-thread ranges of i, block aligned
     /// The virial is summed per block of kVirialBlock rows (in pair order), then the blocks

@@ -88,9 +88,8 @@ void VerletList::seed_history(const std::vector<ContactState>& contacts) {
     }
 }
 
-bool VerletList::needs_rebuild(const Cell& cell, const std::vector<Vec3>& r, std::size_t i0,
-                               std::size_t i1) const {
-    if (s0_.size() != r.size()) return true;
+double VerletList::allowed_displacement(const Cell& cell, std::size_t n) const {
+    if (s0_.size() != n) return 0.0;
     double lambda_min = 1.0;
     for (int a = 0; a < 3; ++a)
         lambda_min = std::min(lambda_min, cell.L[a] / L0_[a]);
@@ -98,11 +97,16 @@ bool VerletList::needs_rebuild(const Cell& cell, const std::vector<Vec3>& r, std
     // lambda_min (c + skin) - 2 max_disp. Worst case is the largest contact distance c.
     // So rebuild as soon as one displacement exceeds (lambda_min (c + skin) - c) / 2, less a
     // margin far above the round-off of the scaled displacements (~1e-15 a).
-    const double allowed = 0.5 * (lambda_min * (max_contact_ + skin_) - max_contact_) - 1e-12;
+    return std::max(0.0, 0.5 * (lambda_min * (max_contact_ + skin_) - max_contact_) - 1e-12);
+}
+
+bool VerletList::needs_rebuild(const Cell& cell, const std::vector<Vec3>& r, std::size_t i0,
+                               std::size_t i1, double* max_disp2) const {
+    const double allowed = allowed_displacement(cell, r.size());
     if (allowed <= 0.0) return true;
     const double allowed2 = allowed * allowed;
     const Vec3 L = cell.L, invL = L.cwiseInverse();
-    bool over = false;
+    double largest = 0.0;
     for (std::size_t i = i0; i < i1; ++i) {
         Vec3 ds = r[i].cwiseProduct(invL) - s0_[i];
         // Nearest image of a scaled difference in (-1, 1], written as compares: nearbyint
@@ -113,9 +117,10 @@ bool VerletList::needs_rebuild(const Cell& cell, const std::vector<Vec3>& r, std
             else if (ds[a] < -0.5)
                 ds[a] += 1.0;
         }
-        over |= ds.cwiseProduct(L).squaredNorm() > allowed2;
+        largest = std::max(largest, ds.cwiseProduct(L).squaredNorm());
     }
-    return over;
+    if (max_disp2 != nullptr) *max_disp2 = largest;
+    return largest > allowed2;
 }
 
 } // namespace granpack

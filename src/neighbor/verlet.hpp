@@ -30,9 +30,14 @@ class VerletList {
         return needs_rebuild(cell, r, 0, r.size());
     }
     /// The same test on spheres [i0, i1) only (threads test their own spheres; the list needs
-    /// a rebuild when any range does).
-    bool needs_rebuild(const Cell& cell, const std::vector<Vec3>& r, std::size_t i0,
-                       std::size_t i1) const;
+    /// a rebuild when any range does). `max_disp2`, if given and the cell allows any
+    /// displacement, receives the largest squared displacement of the range (as measured here).
+    bool needs_rebuild(const Cell& cell, const std::vector<Vec3>& r, std::size_t i0, std::size_t i1,
+                       double* max_disp2 = nullptr) const;
+    /// The displacement (a) a sphere may make since the build, measured in `cell`, before a
+    /// pair not listed could touch; 0 when the list must be rebuilt whatever the spheres did
+    /// (the cell shrank by the skin, or `n` is not the size it was built for).
+    double allowed_displacement(const Cell& cell, std::size_t n) const;
 
     std::size_t pairs() const { return nbr.size(); }
     int builds() const { return builds_; }
