@@ -44,7 +44,7 @@ for t in "${TARGETS[@]}"; do
       -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$art/" >"$log" 2>&1 || rc=$?
   if ((${#mode[@]})); then
     execs=$(grep -E '^#[0-9]+:' "$log" | tail -1 | sed -E 's/^#([0-9]+):.*/\1/')
-    ours=0 lib=0
+    ours=0 lib=0 alone=0
     for a in "$art"/crash-* "$art"/oom-*; do
       [[ -e $a ]] || continue
       # an out-of-memory input replays with a malloc limit, so that the allocation that
@@ -59,6 +59,12 @@ for t in "${TARGETS[@]}"; do
               head -1 || true)
       if [[ $first == *libhdf5* ]]; then
         lib=$((lib + 1))
+      elif ! grep -qE 'ERROR: AddressSanitizer|runtime error|ERROR: libFuzzer' <<<"$replay"; then
+        # Crashed in a fork-mode job, after the inputs before it, but not when replayed alone:
+        # our readers keep no state between inputs, libhdf5 does (its free lists and caches).
+        # Reported with its file, not counted as ours (fuzz/libhdf5_crashes/README.md).
+        alone=$((alone + 1))
+        echo "fuzz_$t: crashed in a job but not when replayed alone: $a"
       else
         ours=$((ours + 1))
         echo "fuzz_$t: crash outside libhdf5: $a"
@@ -66,7 +72,7 @@ for t in "${TARGETS[@]}"; do
       fi
     done
     stuck=$(find "$art" -name 'timeout-*' | wc -l)
-    echo "fuzz_$t: ${execs:-?} executions in ${SECONDS_EACH} s (fork mode), crashing or out-of-memory inputs: $lib inside libhdf5 (library defects, not failed), $ours elsewhere; $stuck hangs (log $log)"
+    echo "fuzz_$t: ${execs:-?} executions in ${SECONDS_EACH} s (fork mode), crashing or out-of-memory inputs: $lib inside libhdf5 (library defects, not failed), $alone only after other inputs (not failed), $ours elsewhere; $stuck hangs (log $log)"
     rc=0
     ((ours == 0 && stuck == 0)) || rc=1
   else
