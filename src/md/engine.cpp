@@ -84,6 +84,8 @@ void Engine::freeze(std::size_t i) {
 }
 
 void Engine::after_build() {
+    // Every sphere is where the list was built: no displacement since (rebuild_due).
+    std::fill(disp_bound_.begin(), disp_bound_.end(), 0.0);
     const std::size_t np = list_.pairs();
     pair_row_.resize(np);
     for (std::size_t i = 0; i + 1 < list_.start.size(); ++i)
@@ -608,7 +610,6 @@ void Engine::step_one() {
     if (rebuild_due(0, 0, n, ratio, vmax2)) {
         list_.build(p_.cell, p_.r, p_.R, opt_.skin, &active_);
         after_build();
-        disp_bound_[0] = 0.0;
     }
     compute_forces();
     Eigen::Matrix3d mvv = Eigen::Matrix3d::Zero();
@@ -651,7 +652,6 @@ void Engine::run_threads(long steps) {
                     try {
                         list_.build(p_.cell, p_.r, p_.R, opt_.skin, &active_);
                         after_build();
-                        std::fill(disp_bound_.begin(), disp_bound_.end(), 0.0);
                     } catch (...) {
                         error = std::current_exception();
                         stop = true;
