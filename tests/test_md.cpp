@@ -8,6 +8,7 @@
 #include "io/packing_file.hpp"
 #include "md/engine.hpp"
 #include "md/equilibrium.hpp"
+#include "md/integrate.hpp"
 #include "protocol/recipe.hpp"
 
 #include <gtest/gtest.h>
@@ -16,6 +17,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
+#include <random>
 
 using namespace granpack;
 
@@ -313,6 +316,96 @@ TEST(Rebuilds, TheDisplacementBoundSkipsOnlyTestsThatWouldSayNo) {
             ASSERT_EQ(bounded.v[i], exact.v[i]) << "sphere " << i << ", " << threads;
             ASSERT_EQ(bounded.omega[i], exact.omega[i]) << "sphere " << i << ", " << threads;
         }
+    }
+}
+
+TEST(Integrate, VectorDriftAndKickAreTheScalarLoopsBitForBit) {
+    // The AVX-512 drift and kick (md/integrate.hpp) against the Engine's scalar loops written
+    // here the same way (Eigen's expressions): positions that wrap up and down, a cell that
+    // stretches by different ratios per axis, unequal masses, a NaN speed (ignored by the
+    // largest |v|^2, as std::max ignores it), sphere counts that are and are not multiples of 8.
+    if (!contact::cpu_has(contact::Isa::avx512)) GTEST_SKIP() << "no AVX-512 on this CPU";
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    const Vec3 L(4.5, 5.25, 6.0), ratio(1.0 + 3e-4, 1.0 - 2e-4, 1.0 + 1e-9);
+    const double dt = 0.05;
+    for (const int n : {0, 1, 7, 8, 9, 16, 23, 1003}) {
+        std::vector<Vec3> r(n), v(n), w(n), F(n), Q(n);
+        std::vector<double> dtm(n), dtI(n), m(n);
+        for (int i = 0; i < n; ++i) {
+            for (int a = 0; a < 3; ++a) // near 0 and near L: the drift wraps both ways
+                r[i][a] = i % 3 == 0 ? 0.01 * std::abs(u(rng))
+                                     : (i % 3 == 1 ? L[a] * (1.0 - 0.01 * std::abs(u(rng)))
+                                                   : L[a] * 0.5 * (1.0 + u(rng)));
+            v[i] = Vec3(u(rng), u(rng), u(rng));
+            w[i] = Vec3(u(rng), u(rng), u(rng));
+            F[i] = Vec3(u(rng), u(rng), u(rng)) * 30.0;
+            Q[i] = Vec3(u(rng), u(rng), u(rng));
+            const double R = 0.5 + 0.25 * std::abs(u(rng));
+            m[i] = 8.0 * R * R * R;
+            dtm[i] = dt / m[i];
+            dtI[i] = dt / (0.4 * m[i] * R * R);
+        }
+        if (n > 8) v[5][1] = std::numeric_limits<double>::quiet_NaN();
+        // Scalar drift, as Engine::drift.
+        std::vector<Vec3> r1 = r, v1 = v;
+        double vmax1 = 0.0;
+        for (int i = 0; i < n; ++i) {
+            const Vec3 vi = v1[i];
+            vmax1 = std::max(vmax1, vi.squaredNorm());
+            Vec3 ri = ratio.cwiseProduct(r1[i] + dt * vi);
+            for (int a = 0; a < 3; ++a) {
+                if (ri[a] >= L[a])
+                    ri[a] -= L[a];
+                else if (ri[a] < 0.0)
+                    ri[a] += L[a];
+            }
+            r1[i] = ri;
+            v1[i] = ratio.cwiseProduct(vi);
+        }
+        std::vector<Vec3> r2 = r, v2 = v;
+        const double vmax2 = md::integrate_detail::drift_avx512(
+            n ? r2[0].data() : nullptr, n ? v2[0].data() : nullptr, n, ratio.data(), L.data(), dt);
+        EXPECT_EQ(vmax2, vmax1) << "n " << n;
+        int wrapped = 0;
+        for (int i = 0; i < n; ++i) {
+            for (int a = 0; a < 3; ++a) {
+                const bool same_r =
+                    r2[i][a] == r1[i][a] || (std::isnan(r1[i][a]) && std::isnan(r2[i][a]));
+                const bool same_v =
+                    v2[i][a] == v1[i][a] || (std::isnan(v1[i][a]) && std::isnan(v2[i][a]));
+                ASSERT_TRUE(same_r && same_v) << "n " << n << " sphere " << i << " axis " << a;
+                wrapped += std::abs(r1[i][a] - (r[i][a] + dt * v[i][a])) > 1.0;
+            }
+        }
+        if (n > 100) {
+            EXPECT_GT(wrapped, 50) << "the case should wrap positions";
+        }
+        // Scalar kick, as Engine::kick, from a sum that is not zero (and a finite speed where
+        // the drift had the NaN, which would make every sum NaN).
+        if (n > 8) v1[5][1] = 0.25;
+        Eigen::Matrix3d acc1;
+        acc1 << 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9;
+        std::vector<Vec3> vk1 = v1, wk1 = w, vk2 = v1, wk2 = w;
+        for (int i = 0; i < n; ++i) {
+            const Vec3 vold = vk1[i];
+            const Vec3 vnew = vold + dtm[i] * F[i];
+            vk1[i] = vnew;
+            wk1[i] += dtI[i] * Q[i];
+            const Vec3 vmid = 0.5 * (vold + vnew);
+            acc1.noalias() += m[i] * vmid * vmid.transpose();
+        }
+        double m9[9] = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9};
+        md::integrate_detail::kick_avx512(n ? vk2[0].data() : nullptr, n ? wk2[0].data() : nullptr,
+                                          n ? F[0].data() : nullptr, n ? Q[0].data() : nullptr,
+                                          dtm.data(), dtI.data(), m.data(), n, m9);
+        for (int i = 0; i < n; ++i) {
+            ASSERT_EQ(vk2[i], vk1[i]) << "n " << n << " sphere " << i;
+            ASSERT_EQ(wk2[i], wk1[i]) << "n " << n << " sphere " << i;
+        }
+        for (int a = 0; a < 3; ++a)
+            for (int b = 0; b < 3; ++b)
+                EXPECT_EQ(m9[3 * a + b], acc1(a, b)) << "n " << n << " m v v^T " << a << b;
     }
 }
 

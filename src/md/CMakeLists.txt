@@ -1,7 +1,9 @@
-add_library(granpack_md STATIC engine.cpp equilibrium.cpp health.cpp touching_avx512.cpp)
-# The vector pass 1 gets AVX-512 for its own file only (the Engine calls it when the CPU has it).
+add_library(granpack_md STATIC engine.cpp equilibrium.cpp health.cpp touching_avx512.cpp
+                              integrate_avx512.cpp)
+# The vector pass 1, drift and kick get AVX-512 for their own files only (the Engine calls them
+# when the CPU has it).
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  set_source_files_properties(touching_avx512.cpp PROPERTIES COMPILE_OPTIONS
+  set_source_files_properties(touching_avx512.cpp integrate_avx512.cpp PROPERTIES COMPILE_OPTIONS
                                                              "-mavx512f;-ffp-contract=off")
 endif()
 target_link_libraries(granpack_md PUBLIC granpack_neighbor granpack_contact OpenMP::OpenMP_CXX)

@@ -1,5 +1,6 @@
 #include "md/engine.hpp"
 
+#include "md/integrate.hpp"
 #include "md/touching.hpp"
 
 #include <omp.h>
@@ -63,7 +64,9 @@ Engine::Engine(Packing& p, const Options& o, Modes modes)
     torque_.assign(n, Vec3::Zero());
     dt_over_m_.resize(n);
     dt_over_I_.resize(n);
+    mass_.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
+        mass_[i] = p.mass(i);
         dt_over_m_[i] = dt_ / p.mass(i);
         dt_over_I_[i] = dt_ / p.inertia(i);
     }
@@ -499,26 +502,36 @@ Vec3 Engine::drift_cell() {
 }
 
 double Engine::drift(int i0, int i1, const Vec3& ratio) {
-    // s += dt s'. In physical storage r = L s and v = L s'.
-    const Cell& cell = p_.cell;
-    const std::vector<char>& frozen = modes_.frozen;
-    const bool has_frozen = !frozen.empty();
+    // s += dt s'. In physical storage r = L s and v = L s'. The cell, dt and the arrays are read
+    // into locals once: the stores into r and v could otherwise alias them, and the compiler would
+    // read them again for every sphere (the same operations, the same bits).
+    const Vec3 L = p_.cell.L;
+    const double dt = dt_;
+    Vec3* r = p_.r.data();
+    Vec3* v = p_.v.data();
+    const char* frozen = modes_.frozen.empty() ? nullptr : modes_.frozen.data();
+#if defined(__x86_64__)
+    if (isa_ == contact::Isa::avx512 && frozen == nullptr) // 8 spheres per instruction
+        return integrate_detail::drift_avx512(r[i0].data(), v[i0].data(), i1 - i0, ratio.data(),
+                                              L.data(), dt);
+#endif
     double vmax2 = 0.0;
     for (int i = i0; i < i1; ++i) {
-        if (has_frozen && frozen[i]) {
-            p_.r[i] = ratio.cwiseProduct(p_.r[i]);
+        if (frozen != nullptr && frozen[i]) {
+            r[i] = ratio.cwiseProduct(r[i]);
             continue;
         }
-        vmax2 = std::max(vmax2, p_.v[i].squaredNorm());
-        Vec3 ri = ratio.cwiseProduct(p_.r[i] + dt_ * p_.v[i]);
+        const Vec3 vi = v[i];
+        vmax2 = std::max(vmax2, vi.squaredNorm());
+        Vec3 ri = ratio.cwiseProduct(r[i] + dt * vi);
         for (int a = 0; a < 3; ++a) {
-            if (ri[a] >= cell.L[a])
-                ri[a] -= cell.L[a];
+            if (ri[a] >= L[a])
+                ri[a] -= L[a];
             else if (ri[a] < 0.0)
-                ri[a] += cell.L[a];
+                ri[a] += L[a];
         }
-        p_.r[i] = ri;
-        p_.v[i] = ratio.cwiseProduct(p_.v[i]);
+        r[i] = ri;
+        v[i] = ratio.cwiseProduct(vi);
     }
     return vmax2;
 }
@@ -542,33 +555,57 @@ template <bool PerSphere>
 void Engine::kick(int i0, int i1, Eigen::Matrix3d& mvv, const char* pick, char want) {
     // The kinetic stress uses the mean of the two half-step velocities (time t). PerSphere:
     // each sphere's m v v^T is stored, for a sum in sphere order after the threads.
-    const std::vector<char>& frozen = modes_.frozen;
-    const std::vector<Vec3>& external_force = modes_.external_force;
-    const bool has_frozen = !frozen.empty();
-    const bool has_external = !external_force.empty();
-    // The sum in a local (registers, not a chain through memory), the same additions in order.
+    const char* frozen = modes_.frozen.empty() ? nullptr : modes_.frozen.data();
+    const Vec3* external = modes_.external_force.empty() ? nullptr : modes_.external_force.data();
+    // Locals, not members, in the loop (drift(): stores could alias them); the sum in a local
+    // too (registers, not a chain through memory): the same additions in the same order.
+    Vec3* v = p_.v.data();
+    Vec3* w = p_.omega.data();
+    const Vec3* force = force_.data();
+    const Vec3* torque = torque_.data();
+    const double* dt_over_m = dt_over_m_.data();
+    const double* dt_over_I = dt_over_I_.data();
+    const double* mass = mass_.data();
+    Vec3* vmid_out = vmid_sphere_.data();
+#if defined(__x86_64__)
+    if constexpr (!PerSphere) {
+        if (isa_ == contact::Isa::avx512 && pick == nullptr && frozen == nullptr &&
+            external == nullptr) { // 8 spheres per instruction; mvv in rows, a b at 3 a + b
+            double m9[9];
+            for (int a = 0; a < 3; ++a)
+                for (int b = 0; b < 3; ++b)
+                    m9[3 * a + b] = mvv(a, b);
+            integrate_detail::kick_avx512(v[i0].data(), w[i0].data(), force[i0].data(),
+                                          torque[i0].data(), dt_over_m + i0, dt_over_I + i0,
+                                          mass + i0, i1 - i0, m9);
+            for (int a = 0; a < 3; ++a)
+                for (int b = 0; b < 3; ++b)
+                    mvv(a, b) = m9[3 * a + b];
+            return;
+        }
+    }
+#endif
     Eigen::Matrix3d acc;
     if constexpr (!PerSphere) acc = mvv;
     for (int i = i0; i < i1; ++i) {
         if (pick != nullptr && pick[i] != want) continue;
-        const double m = p_.mass(i);
-        const Vec3 vold = p_.v[i];
-        if (has_frozen && frozen[i]) {
-            p_.v[i].setZero();
-            p_.omega[i].setZero();
-            if constexpr (PerSphere) vmid_sphere_[i].setZero(); // adds +0: as skipping
+        if (frozen != nullptr && frozen[i]) {
+            v[i].setZero();
+            w[i].setZero();
+            if constexpr (PerSphere) vmid_out[i].setZero(); // adds +0: as skipping
             continue;
         }
-        Vec3 F = force_[i];
-        if (has_external) F += external_force[i];
-        p_.v[i] += dt_over_m_[i] * F;
-        p_.omega[i] += dt_over_I_[i] * torque_[i];
-        const Vec3 vmid = 0.5 * (vold + p_.v[i]);
+        Vec3 F = force[i];
+        if (external != nullptr) F += external[i];
+        const Vec3 vold = v[i];
+        const Vec3 vnew = vold + dt_over_m[i] * F;
+        v[i] = vnew;
+        w[i] += dt_over_I[i] * torque[i];
+        const Vec3 vmid = 0.5 * (vold + vnew);
         if constexpr (PerSphere)
-            vmid_sphere_[i] = vmid; // thread 0 forms m v v^T in sphere order
-
+            vmid_out[i] = vmid; // thread 0 forms m v v^T in sphere order
         else
-            acc.noalias() += m * vmid * vmid.transpose();
+            acc.noalias() += mass[i] * vmid * vmid.transpose();
     }
     if constexpr (!PerSphere) mvv = acc;
 }
@@ -694,7 +731,7 @@ void Engine::run_threads(long steps) {
             {
                 for (int i = bounds_[1]; i < n; ++i) {
                     const Vec3& vm = vmid_sphere_[i];
-                    mvv.noalias() += p_.mass(i) * vm * vm.transpose();
+                    mvv.noalias() += mass_[i] * vm * vm.transpose();
                 }
                 virial_.setZero();
                 for (const auto& blk : virial_blocks_)

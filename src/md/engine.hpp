@@ -184,7 +184,8 @@ class Engine {
     static constexpr int kVirialBlock = 64;
     std::vector<Eigen::Matrix3d> virial_blocks_;
     Eigen::Matrix3d virial_ = Eigen::Matrix3d::Zero();
-    std::vector<double> dt_over_m_, dt_over_I_; ///< per sphere, radii fixed for the Engine's life
+    /// Per sphere (radii are fixed for the Engine's life): dt/m, dt/I and m (Packing::mass).
+    std::vector<double> dt_over_m_, dt_over_I_, mass_;
     Stress stress_;
     double max_rate_ = 0.0;
     bool mono_ = false; ///< all radii equal
