@@ -22,6 +22,13 @@ if(NOT GRANPACK_NATIVE)
   add_test(NAME recipes_same_bits
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/digest.sh $<TARGET_FILE:granpack>)
   set_tests_properties(recipes_same_bits PROPERTIES TIMEOUT 600)
+  # The same digests with the scalar code everywhere (GRANPACK_KERNEL=scalar: the contact law,
+  # pass 1, drift and kick one sphere or pair at a time), so the vector paths are checked
+  # against the scalar ones on whole runs, not only on the cases of the unit tests.
+  add_test(NAME recipes_same_bits_scalar
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/digest.sh $<TARGET_FILE:granpack>)
+  set_tests_properties(recipes_same_bits_scalar PROPERTIES TIMEOUT 600
+                       ENVIRONMENT GRANPACK_KERNEL=scalar)
 endif()
 add_test(NAME moduli_cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/moduli.sh $<TARGET_FILE:granpack>

@@ -224,6 +224,7 @@ void Engine::find_touching(int i0, int i1, Touching& buf) {
     if (isa_ == contact::Isa::avx512 && fz == nullptr) {
         // 8 pairs per instruction, the same touching set and branch vectors (touching.hpp).
         touching_detail::Input in{reinterpret_cast<const double*>(p_.r.data()),
+                                  static_cast<int>(p_.size()),
                                   R,
                                   mono_ ? R[0] + R[0] : 0.0,
                                   nbr,

@@ -9,6 +9,7 @@ namespace granpack::md::touching_detail {
 
 struct Input {
     const double* r;             ///< positions, 3 doubles per sphere
+    int n;                       ///< spheres
     const double* R;             ///< radii
     double contact_mono;         ///< R_i + R_j when all radii are equal, else 0
     const int* nbr;              ///< j of each listed pair

@@ -36,9 +36,33 @@ int run_avx512(const Input& in, int k0, int k1, int* out_k, int* out_i, double* 
         const __m256i jv = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(jp));
         const __m256i iv = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(ip));
         const __m256i j3 = _mm256_mullo_epi32(jv, three), i3 = _mm256_mullo_epi32(iv, three);
-        __m512d ddx = _mm512_sub_pd(gather(j3, r), gather(i3, r));
-        __m512d ddy = _mm512_sub_pd(gather(j3, r + 1), gather(i3, r + 1));
-        __m512d ddz = _mm512_sub_pd(gather(j3, r + 2), gather(i3, r + 2));
+        // r_i: the rows of 8 consecutive pairs are usually within 8 spheres of the first one;
+        // then their positions are 24 doubles from r_{i0}, picked by permutations (the same
+        // values as the gathers, which are slower).
+        __m512d rix, riy, riz;
+        const int i0 = ip[0];
+        const __m256i di = _mm256_sub_epi32(iv, _mm256_set1_epi32(i0));
+        if (i0 + 8 <= in.n &&
+            _mm256_movemask_epi8(_mm256_cmpgt_epi32(di, _mm256_set1_epi32(7))) == 0) {
+            const double* base = r + 3 * static_cast<long>(i0);
+            const __m512d a0 = _mm512_loadu_pd(base), a1 = _mm512_loadu_pd(base + 8),
+                          a2 = _mm512_loadu_pd(base + 16);
+            const __m512i f0 = _mm512_maskz_cvtepi32_epi64(0xFF, _mm256_mullo_epi32(di, three));
+            auto pick = [&](__m512i f) { // flat index f < 24: from (a0, a1) below 16, else a2
+                const __mmask8 hi = _mm512_cmp_epi64_mask(f, _mm512_set1_epi64(15), _MM_CMPINT_NLE);
+                return _mm512_mask_permutexvar_pd(_mm512_permutex2var_pd(a0, f, a1), hi, f, a2);
+            };
+            rix = pick(f0);
+            riy = pick(_mm512_add_epi64(f0, _mm512_set1_epi64(1)));
+            riz = pick(_mm512_add_epi64(f0, _mm512_set1_epi64(2)));
+        } else {
+            rix = gather(i3, r);
+            riy = gather(i3, r + 1);
+            riz = gather(i3, r + 2);
+        }
+        __m512d ddx = _mm512_sub_pd(gather(j3, r), rix);
+        __m512d ddy = _mm512_sub_pd(gather(j3, r + 1), riy);
+        __m512d ddz = _mm512_sub_pd(gather(j3, r + 2), riz);
         ddx = wrap(ddx, hx, mhx, Lx);
         ddy = wrap(ddy, hy, mhy, Ly);
         ddz = wrap(ddz, hz, mhz, Lz);
