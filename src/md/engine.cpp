@@ -513,8 +513,9 @@ double Engine::drift(int i0, int i1, const Vec3& ratio) {
     const char* frozen = modes_.frozen.empty() ? nullptr : modes_.frozen.data();
 #if defined(__x86_64__)
     if (isa_ == contact::Isa::avx512 && frozen == nullptr) // 8 spheres per instruction
-        return integrate_detail::drift_avx512(r[i0].data(), v[i0].data(), i1 - i0, ratio.data(),
-                                              L.data(), dt);
+        return integrate_detail::drift_avx512(reinterpret_cast<double*>(r + i0),
+                                              reinterpret_cast<double*>(v + i0), i1 - i0,
+                                              ratio.data(), L.data(), dt);
 #endif
     double vmax2 = 0.0;
     for (int i = i0; i < i1; ++i) {
@@ -576,9 +577,12 @@ void Engine::kick(int i0, int i1, Eigen::Matrix3d& mvv, const char* pick, char w
             for (int a = 0; a < 3; ++a)
                 for (int b = 0; b < 3; ++b)
                     m9[3 * a + b] = mvv(a, b);
-            integrate_detail::kick_avx512(v[i0].data(), w[i0].data(), force[i0].data(),
-                                          torque[i0].data(), dt_over_m + i0, dt_over_I + i0,
-                                          mass + i0, i1 - i0, m9);
+            // (Addresses by arithmetic: i0 may be the end of the arrays, an empty range.)
+            integrate_detail::kick_avx512(reinterpret_cast<double*>(v + i0),
+                                          reinterpret_cast<double*>(w + i0),
+                                          reinterpret_cast<const double*>(force + i0),
+                                          reinterpret_cast<const double*>(torque + i0),
+                                          dt_over_m + i0, dt_over_I + i0, mass + i0, i1 - i0, m9);
             for (int a = 0; a < 3; ++a)
                 for (int b = 0; b < 3; ++b)
                     mvv(a, b) = m9[3 * a + b];
