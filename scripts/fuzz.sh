@@ -52,10 +52,10 @@ for t in "${TARGETS[@]}"; do
       replay=$(ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
                build-fuzz/fuzz/fuzz_$t -rss_limit_mb=2048 -malloc_limit_mb=2048 "$a" 2>&1 || true)
       # the first frame that is neither the sanitizer's or libFuzzer's own, nor an interceptor
-      # (memcpy, malloc, ... in the fuzz binary itself), nor libc's copy routines
+      # (memcpy, malloc, strdup, ... in the fuzz binary itself), nor libc's copy routines
       first=$(grep -A24 -E 'ERROR: AddressSanitizer|runtime error|ERROR: libFuzzer: out-of-memory' <<<"$replay" |
               grep -E '^ +#[0-9]+ ' |
-              grep -vE '__interceptor_|__asan|__sanitizer|fuzzer::|libFuzzer|sysdeps/|libc\.so|in (malloc|calloc|realloc|free|operator new|memcpy|memmove|memset) ' |
+              grep -vE '__interceptor_|__asan|__sanitizer|fuzzer::|libFuzzer|sysdeps/|libc\.so|in (malloc|calloc|realloc|free|operator new|memcpy|memmove|memset|memcmp|memchr|bcmp|strdup|strndup|strlen|strnlen|strcpy|strncpy|strcat|strncat|strcmp|strncmp|strchr|strrchr|strstr) ' |
               head -1 || true)
       if [[ $first == *libhdf5* ]]; then
         lib=$((lib + 1))
