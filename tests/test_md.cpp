@@ -395,7 +395,7 @@ TEST(Integrate, VectorDriftAndKickAreTheScalarLoopsBitForBit) {
             const Vec3 vmid = 0.5 * (vold + vnew);
             acc1.noalias() += m[i] * vmid * vmid.transpose();
         }
-        double m9[9] = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9};
+        double m9[9] = {0.1, 0.4, 0.7, 0.2, 0.5, 0.8, 0.3, 0.6, 0.9}; // acc1's start, by columns
         md::integrate_detail::kick_avx512(n ? vk2[0].data() : nullptr, n ? wk2[0].data() : nullptr,
                                           n ? F[0].data() : nullptr, n ? Q[0].data() : nullptr,
                                           dtm.data(), dtI.data(), m.data(), n, m9);
@@ -405,7 +405,7 @@ TEST(Integrate, VectorDriftAndKickAreTheScalarLoopsBitForBit) {
         }
         for (int a = 0; a < 3; ++a)
             for (int b = 0; b < 3; ++b)
-                EXPECT_EQ(m9[3 * a + b], acc1(a, b)) << "n " << n << " m v v^T " << a << b;
+                EXPECT_EQ(m9[a + 3 * b], acc1(a, b)) << "n " << n << " m v v^T " << a << b;
     }
 }
 

@@ -572,20 +572,13 @@ void Engine::kick(int i0, int i1, Eigen::Matrix3d& mvv, const char* pick, char w
 #if defined(__x86_64__)
     if constexpr (!PerSphere) {
         if (isa_ == contact::Isa::avx512 && pick == nullptr && frozen == nullptr &&
-            external == nullptr) { // 8 spheres per instruction; mvv in rows, a b at 3 a + b
-            double m9[9];
-            for (int a = 0; a < 3; ++a)
-                for (int b = 0; b < 3; ++b)
-                    m9[3 * a + b] = mvv(a, b);
+            external == nullptr) { // 8 spheres per instruction, into mvv's storage
             // (Addresses by arithmetic: i0 may be the end of the arrays, an empty range.)
-            integrate_detail::kick_avx512(reinterpret_cast<double*>(v + i0),
-                                          reinterpret_cast<double*>(w + i0),
-                                          reinterpret_cast<const double*>(force + i0),
-                                          reinterpret_cast<const double*>(torque + i0),
-                                          dt_over_m + i0, dt_over_I + i0, mass + i0, i1 - i0, m9);
-            for (int a = 0; a < 3; ++a)
-                for (int b = 0; b < 3; ++b)
-                    mvv(a, b) = m9[3 * a + b];
+            integrate_detail::kick_avx512(
+                reinterpret_cast<double*>(v + i0), reinterpret_cast<double*>(w + i0),
+                reinterpret_cast<const double*>(force + i0),
+                reinterpret_cast<const double*>(torque + i0), dt_over_m + i0, dt_over_I + i0,
+                mass + i0, i1 - i0, mvv.data());
             return;
         }
     }

@@ -13,7 +13,8 @@ double drift_avx512(double* r, double* v, int n, const double ratio[3], const do
                     double dt);
 
 /// Spheres [0, n), none frozen, no external force: v += dt_over_m F, w += dt_over_I Q, and
-/// mvv[3 a + b] += (m vmid_a) vmid_b in sphere order with vmid = (v_old + v_new) / 2.
+/// mvv[a + 3 b] += (m vmid_a) vmid_b in sphere order with vmid = (v_old + v_new) / 2 (mvv is
+/// column-major: the storage of an Eigen::Matrix3d).
 void kick_avx512(double* v, double* w, const double* F, const double* Q, const double* dt_over_m,
                  const double* dt_over_I, const double* mass, int n, double mvv[9]);
 

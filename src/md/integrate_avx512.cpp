@@ -131,13 +131,14 @@ void kick_avx512(double* v, double* w, const double* F, const double* Q, const d
                  const double* dt_over_I, const double* mass, int n, double mvv[9]) {
     const __m512i S0 = spread_index(0), S1 = spread_index(1), S2 = spread_index(2);
     const __m512d half = _mm512_set1_pd(0.5);
-    // Per sphere k of a block, the first eight products of m v v^T in the order of mvv,
-    // (mv_0 v_0, mv_0 v_1, mv_0 v_2, mv_1 v_0, ..., mv_2 v_1), from lanes 3k + (0, 0, 0, 1, 1, 1,
-    // 2, 2) of m v and 3k + (0, 1, 2, 0, 1, 2, 0, 1) of v; the ninth (mv_2 v_2) apart.
+    // Per sphere k of a block, the first eight products of m v v^T in the order of mvv
+    // (column-major, Eigen's: mv_0 v_0, mv_1 v_0, mv_2 v_0, mv_0 v_1, ..., mv_1 v_2), from lanes
+    // 3k + (0, 1, 2, 0, 1, 2, 0, 1) of m v and 3k + (0, 0, 0, 1, 1, 1, 2, 2) of v; the ninth
+    // (mv_2 v_2) apart.
     __m512i ia[8], ib[8];
     for (int k = 0; k < 8; ++k) {
         alignas(64) long long xa[8], xb[8];
-        const int pa[8] = {0, 0, 0, 1, 1, 1, 2, 2}, pb[8] = {0, 1, 2, 0, 1, 2, 0, 1};
+        const int pa[8] = {0, 1, 2, 0, 1, 2, 0, 1}, pb[8] = {0, 0, 0, 1, 1, 1, 2, 2};
         for (int l = 0; l < 8; ++l) {
             xa[l] = 3 * k + pa[l];
             xb[l] = 3 * k + pb[l];
@@ -206,7 +207,7 @@ void kick_avx512(double* v, double* w, const double* F, const double* Q, const d
         }
         for (int a = 0; a < 3; ++a)
             for (int b = 0; b < 3; ++b)
-                mvv[3 * a + b] += mvi[a] * vmid[b];
+                mvv[a + 3 * b] += mvi[a] * vmid[b];
     }
 }
 
