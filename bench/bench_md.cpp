@@ -107,6 +107,17 @@ Packing renumbered(const Packing& q, int order) {
         for (int i = 0; i < n; ++i)
             keys[i] = key(i);
         std::sort(perm.begin(), perm.end(), [&](int x, int y) { return keys[x] < keys[y]; });
+    } else if (order == 3) { // cells of about a diameter, z slowest, x fastest
+        std::vector<std::uint64_t> keys(n);
+        for (int i = 0; i < n; ++i) {
+            std::uint64_t k = 0;
+            for (int a = 2; a >= 0; --a) {
+                const int m = std::max(1, static_cast<int>(q.cell.L[a] / (2.0 * q.R[0])));
+                k = k * 1024 + static_cast<std::uint64_t>(q.r[i][a] / q.cell.L[a] * m);
+            }
+            keys[i] = k;
+        }
+        std::stable_sort(perm.begin(), perm.end(), [&](int x, int y) { return keys[x] < keys[y]; });
     }
     Packing p = q;
     std::vector<int> inv(n);

@@ -406,6 +406,31 @@ TEST(Integrate, VectorDriftAndKickAreTheScalarLoopsBitForBit) {
         for (int a = 0; a < 3; ++a)
             for (int b = 0; b < 3; ++b)
                 EXPECT_EQ(m9[a + 3 * b], acc1(a, b)) << "n " << n << " m v v^T " << a << b;
+        // The threads' split of it (Engine::run_threads): the velocity updates with each
+        // sphere's vmid stored, in two runs, then the sum from the stored vmid in two ranges,
+        // the second continuing the first's sum: the same velocities and the same sum.
+        std::vector<Vec3> vk3 = v1, wk3 = w, vmid3(n, Vec3::Constant(-7.0));
+        // 3 doubles a sphere (Vec3's storage), by pointer arithmetic: n may be 0.
+        auto flat = [](std::vector<Vec3>& x) { return reinterpret_cast<double*>(x.data()); };
+        const int c = n / 3; // not a multiple of 8 for most n
+        for (const auto& [i0, i1] : {std::pair{0, c}, std::pair{c, n}})
+            md::integrate_detail::kick_store_avx512(
+                flat(vk3) + 3 * i0, flat(wk3) + 3 * i0, flat(F) + 3 * i0, flat(Q) + 3 * i0,
+                dtm.data() + i0, dtI.data() + i0, i1 - i0, flat(vmid3) + 3 * i0);
+        for (int i = 0; i < n; ++i) {
+            ASSERT_EQ(vk3[i], vk1[i]) << "n " << n << " sphere " << i;
+            ASSERT_EQ(wk3[i], wk1[i]) << "n " << n << " sphere " << i;
+            ASSERT_EQ(vmid3[i], (0.5 * (v1[i] + vk1[i])).eval()) << "n " << n << " sphere " << i;
+        }
+        double s9[9] = {0.1, 0.4, 0.7, 0.2, 0.5, 0.8, 0.3, 0.6, 0.9};
+        for (const auto& [i0, i1] :
+             {std::pair{0, std::min(c + 1, n)}, std::pair{std::min(c + 1, n), n}})
+            if (i0 < i1)
+                md::integrate_detail::kinetic_sum_avx512(flat(vmid3) + 3 * i0, m.data() + i0,
+                                                         i1 - i0, s9);
+        for (int a = 0; a < 3; ++a)
+            for (int b = 0; b < 3; ++b)
+                EXPECT_EQ(s9[a + 3 * b], acc1(a, b)) << "n " << n << " stored m v v^T " << a << b;
     }
 }
 

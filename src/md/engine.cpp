@@ -4,13 +4,19 @@
 #include "md/touching.hpp"
 
 #include <omp.h>
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <exception>
+#include <memory>
 #include <stdexcept>
+#include <thread>
 #include <utility>
 
 namespace granpack::md {
@@ -146,6 +152,19 @@ void Engine::assign_writers() {
         defer_begin_[s] = u;
         own_row_deferred_[s] = owner[s] != w;
     }
+    // Thread t > 0 kicks the spheres no lower thread writes (or reads: the writer is the lowest
+    // thread that lists a sphere) before the barrier after the pair pass, the others after it.
+    kick_runs_.clear();
+    kick_runs_.resize(nt);
+    for (int t = 1; t < nt; ++t)
+        for (int s = bounds_[t]; s < bounds_[t + 1];) {
+            const int late = own_row_deferred_[s] != 0;
+            int e = s + 1;
+            while (e < bounds_[t + 1] && (own_row_deferred_[e] != 0) == (late != 0))
+                ++e;
+            kick_runs_[t][late].push_back({s, e});
+            s = e;
+        }
     // Spheres whose writer is not their owner: the writer sums its halves in a block of its
     // own at the end of force_ (three cache lines of padding between threads), so that no
     // thread writes the owner's cache lines during the pair pass; the owner starts from it.
@@ -163,6 +182,27 @@ void Engine::assign_writers() {
     }
     force_.resize(h + kPad);
     torque_.resize(h + kPad);
+    // The other threads' spheres that each thread's rows reach, ascending, one per 64 bytes of
+    // the arrays (24 a sphere; about one per cache line of r, v and omega alike).
+    foreign_.assign(nt, {});
+    {
+        std::vector<char> seen(n);
+        for (int t = 0; t < nt; ++t) {
+            std::fill(seen.begin(), seen.end(), 0);
+            for (int k = list_.start[bounds_[t]]; k < list_.start[bounds_[t + 1]]; ++k) {
+                const int j = list_.nbr[k];
+                if (owner[j] != t) seen[j] = 1;
+            }
+            long last_line = -1;
+            for (int j = 0; j < n; ++j) {
+                const long line = static_cast<long>(j) * 24 / 64;
+                if (seen[j] && line != last_line) {
+                    foreign_[t].push_back(j);
+                    last_line = line;
+                }
+            }
+        }
+    }
     const std::size_t np = list_.pairs();
     defer_.resize(np);
     for (std::size_t k = 0; k < np; ++k) {
@@ -448,6 +488,25 @@ inline Vec3 masked(const Vec3& x, unsigned char on) {
 }
 } // namespace
 
+void Engine::prefetch_foreign(int t) const {
+    // The other threads' spheres that thread t's pairs read were written by their owners in the
+    // last kick and drift: each is a cache line to fetch from another core. Asked for all at
+    // once, before the pass that first reads them, the fetches overlap instead of waiting one
+    // by one in the pass (bench iso-compress, two threads: docs/PERFORMANCE.md).
+#if defined(__x86_64__)
+    const Vec3* r = p_.r.data();
+    const Vec3* v = p_.v.data();
+    const Vec3* w = p_.omega.data();
+    for (const int j : foreign_[t]) {
+        _mm_prefetch(reinterpret_cast<const char*>(r + j), _MM_HINT_T0);
+        _mm_prefetch(reinterpret_cast<const char*>(v + j), _MM_HINT_T0);
+        _mm_prefetch(reinterpret_cast<const char*>(w + j), _MM_HINT_T0);
+    }
+#else
+    (void)t;
+#endif
+}
+
 void Engine::add_deferred(int s0, int s1) {
     // After the barrier that ends the pair pass: the halves other threads stored, in the order
     // a single-thread scatter adds them (in-list by ascending i, then the own row). A pair not
@@ -553,10 +612,10 @@ bool Engine::rebuild_due(int t, int i0, int i1, const Vec3& ratio, double vmax2)
     return false;
 }
 
-template <bool PerSphere>
-void Engine::kick(int i0, int i1, Eigen::Matrix3d& mvv, const char* pick, char want) {
-    // The kinetic stress uses the mean of the two half-step velocities (time t). PerSphere:
-    // each sphere's m v v^T is stored, for a sum in sphere order after the threads.
+void Engine::kick(int i0, int i1, Eigen::Matrix3d& mvv) {
+    // The kinetic stress uses the mean of the two half-step velocities (time t); m v v^T is
+    // added to mvv sphere by sphere in sphere order (run_threads() passes the sum of the lower
+    // ranges, so every thread count adds the same terms in the same order).
     const char* frozen = modes_.frozen.empty() ? nullptr : modes_.frozen.data();
     const Vec3* external = modes_.external_force.empty() ? nullptr : modes_.external_force.data();
     // Locals, not members, in the loop (drift(): stores could alias them); the sum in a local
@@ -568,29 +627,23 @@ void Engine::kick(int i0, int i1, Eigen::Matrix3d& mvv, const char* pick, char w
     const double* dt_over_m = dt_over_m_.data();
     const double* dt_over_I = dt_over_I_.data();
     const double* mass = mass_.data();
-    Vec3* vmid_out = vmid_sphere_.data();
 #if defined(__x86_64__)
-    if constexpr (!PerSphere) {
-        if (isa_ == contact::Isa::avx512 && pick == nullptr && frozen == nullptr &&
-            external == nullptr) { // 8 spheres per instruction, into mvv's storage
-            // (Addresses by arithmetic: i0 may be the end of the arrays, an empty range.)
-            integrate_detail::kick_avx512(
-                reinterpret_cast<double*>(v + i0), reinterpret_cast<double*>(w + i0),
-                reinterpret_cast<const double*>(force + i0),
-                reinterpret_cast<const double*>(torque + i0), dt_over_m + i0, dt_over_I + i0,
-                mass + i0, i1 - i0, mvv.data());
-            return;
-        }
+    if (isa_ == contact::Isa::avx512 && frozen == nullptr &&
+        external == nullptr) { // 8 spheres per instruction, into mvv's storage
+        // (Addresses by arithmetic: i0 may be the end of the arrays, an empty range.)
+        integrate_detail::kick_avx512(reinterpret_cast<double*>(v + i0),
+                                      reinterpret_cast<double*>(w + i0),
+                                      reinterpret_cast<const double*>(force + i0),
+                                      reinterpret_cast<const double*>(torque + i0), dt_over_m + i0,
+                                      dt_over_I + i0, mass + i0, i1 - i0, mvv.data());
+        return;
     }
 #endif
-    Eigen::Matrix3d acc;
-    if constexpr (!PerSphere) acc = mvv;
+    Eigen::Matrix3d acc = mvv;
     for (int i = i0; i < i1; ++i) {
-        if (pick != nullptr && pick[i] != want) continue;
         if (frozen != nullptr && frozen[i]) {
             v[i].setZero();
             w[i].setZero();
-            if constexpr (PerSphere) vmid_out[i].setZero(); // adds +0: as skipping
             continue;
         }
         Vec3 F = force[i];
@@ -600,12 +653,66 @@ void Engine::kick(int i0, int i1, Eigen::Matrix3d& mvv, const char* pick, char w
         v[i] = vnew;
         w[i] += dt_over_I[i] * torque[i];
         const Vec3 vmid = 0.5 * (vold + vnew);
-        if constexpr (PerSphere)
-            vmid_out[i] = vmid; // thread 0 forms m v v^T in sphere order
-        else
-            acc.noalias() += mass[i] * vmid * vmid.transpose();
+        acc.noalias() += mass[i] * vmid * vmid.transpose();
     }
-    if constexpr (!PerSphere) mvv = acc;
+    mvv = acc;
+}
+
+void Engine::kick_store(int i0, int i1) {
+    // kick()'s velocity updates, each sphere's vmid stored (vmid_) for kinetic_sum().
+    const char* frozen = modes_.frozen.empty() ? nullptr : modes_.frozen.data();
+    const Vec3* external = modes_.external_force.empty() ? nullptr : modes_.external_force.data();
+    Vec3* v = p_.v.data();
+    Vec3* w = p_.omega.data();
+    const Vec3* force = force_.data();
+    const Vec3* torque = torque_.data();
+    const double* dt_over_m = dt_over_m_.data();
+    const double* dt_over_I = dt_over_I_.data();
+    Vec3* vmid = vmid_.data();
+#if defined(__x86_64__)
+    if (isa_ == contact::Isa::avx512 && frozen == nullptr && external == nullptr) {
+        integrate_detail::kick_store_avx512(
+            reinterpret_cast<double*>(v + i0), reinterpret_cast<double*>(w + i0),
+            reinterpret_cast<const double*>(force + i0),
+            reinterpret_cast<const double*>(torque + i0), dt_over_m + i0, dt_over_I + i0, i1 - i0,
+            reinterpret_cast<double*>(vmid + i0));
+        return;
+    }
+#endif
+    for (int i = i0; i < i1; ++i) {
+        if (frozen != nullptr && frozen[i]) { // kinetic_sum() skips it
+            v[i].setZero();
+            w[i].setZero();
+            continue;
+        }
+        Vec3 F = force[i];
+        if (external != nullptr) F += external[i];
+        const Vec3 vold = v[i];
+        const Vec3 vnew = vold + dt_over_m[i] * F;
+        v[i] = vnew;
+        w[i] += dt_over_I[i] * torque[i];
+        vmid[i] = 0.5 * (vold + vnew);
+    }
+}
+
+void Engine::kinetic_sum(int i0, int i1, Eigen::Matrix3d& mvv) const {
+    // kick()'s sum from the stored vmid: the same products added in the same order.
+    const char* frozen = modes_.frozen.empty() ? nullptr : modes_.frozen.data();
+    const double* mass = mass_.data();
+    const Vec3* vmid = vmid_.data();
+#if defined(__x86_64__)
+    if (isa_ == contact::Isa::avx512 && frozen == nullptr) {
+        integrate_detail::kinetic_sum_avx512(reinterpret_cast<const double*>(vmid + i0), mass + i0,
+                                             i1 - i0, mvv.data());
+        return;
+    }
+#endif
+    Eigen::Matrix3d acc = mvv;
+    for (int i = i0; i < i1; ++i) {
+        if (frozen != nullptr && frozen[i]) continue;
+        acc.noalias() += mass[i] * vmid[i] * vmid[i].transpose();
+    }
+    mvv = acc;
 }
 
 void Engine::finish_step(const Eigen::Matrix3d& mvv) {
@@ -648,29 +755,88 @@ void Engine::step_one() {
     }
     compute_forces();
     Eigen::Matrix3d mvv = Eigen::Matrix3d::Zero();
-    kick<false>(0, n, mvv);
+    kick(0, n, mvv);
     finish_step(mvv);
 }
+
+namespace {
+/// How long a thread of run_threads() spins before it yields the core: a step's waits are tens
+/// of microseconds, but with more threads than cores the thread waited for may not be running.
+inline long spin_limit(int threads) {
+    return threads <= omp_get_num_procs() ? (1L << 14) : 16L;
+}
+
+/// One poll of a wait: a pause while under the limit, then a yield of the core.
+inline void poll(long& polls, long limit) {
+    if (polls++ < limit) {
+#if defined(__x86_64__)
+        _mm_pause();
+#endif
+    } else {
+        std::this_thread::yield();
+    }
+}
+
+/// A barrier of the threads of one parallel region that spins (with a pause) instead of
+/// sleeping: libgomp's barrier makes a futex system call at every release, which costs more
+/// than a step's wait here (docs/PERFORMANCE.md).
+class SpinBarrier {
+  public:
+    explicit SpinBarrier(int threads) : threads_(threads), limit_(spin_limit(threads)) {}
+    void wait() {
+        const long gen = generation_.load(std::memory_order_acquire);
+        if (arrived_.fetch_add(1, std::memory_order_acq_rel) + 1 == threads_) {
+            arrived_.store(0, std::memory_order_relaxed);
+            generation_.store(gen + 1, std::memory_order_release);
+            return;
+        }
+        for (long polls = 0; generation_.load(std::memory_order_acquire) == gen;)
+            poll(polls, limit_);
+    }
+    long limit() const { return limit_; }
+
+  private:
+    const int threads_;
+    const long limit_;
+    alignas(64) std::atomic<int> arrived_{0};
+    alignas(64) std::atomic<long> generation_{0};
+};
+
+/// One link of the chain of m v v^T partial sums in run_threads(): thread t's sum over the
+/// spheres of threads 0..t, and the step it belongs to. A cache line (two) of its own.
+struct alignas(64) KineticLink {
+    Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
+    std::atomic<long> step{-1};
+};
+
+/// Waits until the link holds step s: another thread of the same parallel region stores it
+/// within the same step.
+inline void wait_for(const KineticLink& link, long s, long limit) {
+    for (long polls = 0; link.step.load(std::memory_order_acquire) != s;)
+        poll(polls, limit);
+}
+} // namespace
 
 void Engine::run_threads(long steps) {
     // One parallel region for all the steps. Each thread drifts, tests and kicks the spheres of
     // its own rows (bounds_) and runs the pair passes of those rows; the writers add straight
-    // into their slots, the owners add the deferred halves after a barrier (engine.hpp). Thread
-    // 0 sums m v v^T in sphere order (its own spheres as it kicks them, then the others' from
-    // their stored mid-step velocities) and updates the cell. Every floating-point operation is the
-    // one of step_one(), in the same order: the same bits for any thread count. Four barriers per
-    // step: after the drift (the rebuild decision), after the pair pass, after the kick, after the
-    // cell.
+    // into their slots, the owners add the deferred halves after a barrier (engine.hpp). m v v^T
+    // is a chain: thread 0 kicks its spheres (all written by itself) before the barrier, summing
+    // from zero; thread t > 0 adds its deferred halves, waits for thread t - 1's sum and kicks
+    // its spheres on from it; the last thread sums the virial blocks and updates the cell. Every
+    // floating-point operation is the one of step_one(), in the same order: the same bits for any
+    // thread count. Three barriers per step: after the drift (the rebuild decision), after the
+    // pair pass, after the cell.
     if (steps <= 0) return;
-    const int n = static_cast<int>(p_.size());
     const int nt = opt_.threads;
-    vmid_sphere_.resize(n);
     over_.assign(nt, 0);
+    vmid_.resize(p_.size());
     disp_bound_.assign(nt, std::numeric_limits<double>::infinity());
+    const auto chain = std::make_unique<KineticLink[]>(nt);
+    SpinBarrier barrier(nt);
     Vec3 ratio = drift_cell();
     std::exception_ptr error;
     bool stop = false;
-    Eigen::Matrix3d mvv = Eigen::Matrix3d::Zero();
 #pragma omp parallel num_threads(nt)
     {
         const int t = omp_get_thread_num();
@@ -680,10 +846,9 @@ void Engine::run_threads(long steps) {
                 const double vmax2 = drift(a, b, ratio);
                 over_[t] = rebuild_due(t, a, b, ratio, vmax2);
             }
-#pragma omp barrier
+            barrier.wait();
             if (std::any_of(over_.begin(), over_.end(), [](char c) { return c != 0; })) {
-#pragma omp single
-                {
+                if (t == 0) {
                     try {
                         list_.build(p_.cell, p_.r, p_.R, opt_.skin, &active_);
                         after_build();
@@ -691,7 +856,8 @@ void Engine::run_threads(long steps) {
                         error = std::current_exception();
                         stop = true;
                     }
-                } // implicit barrier: bounds_ may have changed
+                }
+                barrier.wait(); // bounds_ may have changed
             }
             if (stop) break; // every thread reads it after the same barrier
             // Each thread zeroes what only it writes in the pair pass (the slots of the spheres
@@ -704,40 +870,41 @@ void Engine::run_threads(long steps) {
             std::fill(torque_.begin() + h0, torque_.begin() + h1, Vec3::Zero());
             for (int blk = a / kVirialBlock; blk < (b + kVirialBlock - 1) / kVirialBlock; ++blk)
                 virial_blocks_[blk].setZero();
+            prefetch_foreign(t);
             find_touching(a, b, touching_[t]);
             if (law_.mu > 0.0)
                 contact_pass<false, true>(touching_[t]);
             else
                 contact_pass<false, false>(touching_[t]);
-            // A sphere that only its owner reads and adds to (no lower thread's rows list it:
-            // own_row_deferred_ 0) has its whole force now and is kicked before the barrier;
-            // thread 0 has only such spheres. The others wait for the lower threads' sums.
-            Eigen::Matrix3d unused;
-            if (t == 0) {
-                mvv.setZero();
-                kick<false>(a, b, mvv);
-            } else {
-                kick<true>(a, b, unused, own_row_deferred_.data(), 0);
+            KineticLink& mine = chain[t];
+            if (t == 0) { // no other thread adds to thread 0's spheres: they are complete
+                mine.sum.setZero();
+                kick(a, b, mine.sum);
+                mine.step.store(s, std::memory_order_release);
+            } else { // the spheres no lower thread writes or reads
+                for (const auto& [i0, i1] : kick_runs_[t][0])
+                    kick_store(i0, i1);
             }
-#pragma omp barrier
-            if (t > 0) {
-                add_deferred(a, b);
-                kick<true>(a, b, unused, own_row_deferred_.data(), 1);
-            }
-#pragma omp barrier
-#pragma omp master
-            {
-                for (int i = bounds_[1]; i < n; ++i) {
-                    const Vec3& vm = vmid_sphere_[i];
-                    mvv.noalias() += mass_[i] * vm * vm.transpose();
+            barrier.wait();
+            if (t > 0) { // the spheres a lower thread writes: their sums are complete now
+                for (const auto& [i0, i1] : kick_runs_[t][1]) {
+                    add_deferred(i0, i1);
+                    kick_store(i0, i1);
                 }
+                const KineticLink& lower = chain[t - 1];
+                wait_for(lower, s, barrier.limit());
+                mine.sum = lower.sum;
+                kinetic_sum(a, b, mine.sum);
+                mine.step.store(s, std::memory_order_release);
+            }
+            if (t == nt - 1) {
                 virial_.setZero();
                 for (const auto& blk : virial_blocks_)
                     virial_ += blk;
-                finish_step(mvv);
+                finish_step(mine.sum);
                 if (s + 1 < steps) ratio = drift_cell();
             }
-#pragma omp barrier
+            barrier.wait();
         }
     }
     if (error) std::rethrow_exception(error);

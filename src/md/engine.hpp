@@ -7,8 +7,10 @@
 #include "geometry/packing.hpp"
 #include "neighbor/verlet.hpp"
 
+#include <array>
 #include <limits>
 #include <span>
+#include <utility>
 #include <vector>
 
 namespace granpack::md {
@@ -96,18 +98,23 @@ class Engine {
     /// speeds up to sqrt(vmax2): thread t's bound on their displacement (disp_bound_) decides
     /// when it can, the list's own test (VerletList::needs_rebuild) when it cannot.
     bool rebuild_due(int t, int i0, int i1, const Vec3& ratio, double vmax2);
-    /// Spheres [i0, i1), or those of them with pick[i] == want.
-    template <bool PerSphere>
-    void kick(int i0, int i1, Eigen::Matrix3d& mvv, const char* pick = nullptr, char want = 0);
+    /// Spheres [i0, i1): v += dt F / m, omega += dt Q / I; adds their m v v^T to mvv.
+    void kick(int i0, int i1, Eigen::Matrix3d& mvv);
+    /// kick()'s velocity updates of spheres [i0, i1), their mid-step velocities into vmid_.
+    void kick_store(int i0, int i1);
+    /// kick()'s m v v^T sum over spheres [i0, i1) from vmid_, added to mvv.
+    void kinetic_sum(int i0, int i1, Eigen::Matrix3d& mvv) const;
     void finish_step(const Eigen::Matrix3d& mvv);
     void step_one();
-    /// threads > 1: `steps` steps in one parallel region, four barriers per step.
+    /// threads > 1: `steps` steps in one parallel region, three barriers per step.
     void run_threads(long steps);
     void partition();
     /// Which halves of each pair's force a thread adds straight into force_ and which wait for
     /// the owner of the sphere (threads > 1; see defer_ below).
     void assign_writers();
     void add_deferred(int s0, int s1);
+    /// Asks for the cache lines of foreign_[t] (positions, velocities, spins) at once.
+    void prefetch_foreign(int t) const;
     /// Writes the histories of the kLazy pairs (active_) from the positions.
     void make_lazy_histories();
     void after_build();
@@ -155,21 +162,27 @@ class Engine {
     std::vector<unsigned char> defer_;
     /// Per sphere: the first index into list_.in_pair whose pair waits (the rest of its in-list
     /// waits too: rows ascend), and whether its own row's halves wait, i.e. whether a lower
-    /// thread writes it (such a sphere is kicked only after the barrier).
+    /// thread writes it.
     std::vector<int> defer_begin_;
     std::vector<char> own_row_deferred_;
     /// Per sphere: where its writer sums (itself, or the writer's block past n in force_);
     /// per thread: its block [halo_begin_, halo_end_).
     std::vector<int> slot_, halo_begin_, halo_end_;
+    /// Per thread: the other threads' spheres its rows reach, one per cache line of r (and of
+    /// v and omega, at the same offsets), ascending (prefetch_foreign()).
+    std::vector<std::vector<int>> foreign_;
+    /// Per thread t > 0: the runs of its spheres kicked before ([0]) and after ([1]) the
+    /// barrier that ends the pair pass (run_threads()).
+    std::vector<std::array<std::vector<std::pair<int, int>>, 2>> kick_runs_;
+    std::vector<Vec3> vmid_; ///< per sphere: mid-step velocity (threads > 1)
     /// Per listed pair: 0, not touching at the last evaluation; kLive, touching, its history in
     /// list_.hist; kLazy, touching, evaluated by the frictionless pass, which writes no history
     /// (T is zero, n and h follow from the positions): make_lazy_histories() writes it before
     /// anything reads it (sync_contacts, freeze). Carried across rebuilds with the histories.
     std::vector<unsigned char> active_;
     static constexpr unsigned char kLive = 1, kLazy = 2;
-    std::vector<int> pair_row_;     ///< per listed pair: its i
-    std::vector<Vec3> vmid_sphere_; ///< per sphere: mid-step velocity (threads > 1)
-    std::vector<char> over_;        ///< per thread: its spheres need a rebuild
+    std::vector<int> pair_row_; ///< per listed pair: its i
+    std::vector<char> over_;    ///< per thread: its spheres need a rebuild
     /// Per thread: an upper bound on its spheres' displacements since the list was built, as
     /// VerletList::needs_rebuild measures them (0 after a build, infinite at the start of run():
     /// positions may have been changed between runs). Each step it grows by the largest speed

@@ -127,49 +127,33 @@ double drift_avx512(double* r, double* v, int n, const double ratio[3], const do
     return vmax2;
 }
 
-void kick_avx512(double* v, double* w, const double* F, const double* Q, const double* dt_over_m,
-                 const double* dt_over_I, const double* mass, int n, double mvv[9]) {
-    const __m512i S0 = spread_index(0), S1 = spread_index(1), S2 = spread_index(2);
-    const __m512d half = _mm512_set1_pd(0.5);
-    // Per sphere k of a block, the first eight products of m v v^T in the order of mvv
-    // (column-major, Eigen's: mv_0 v_0, mv_1 v_0, mv_2 v_0, mv_0 v_1, ..., mv_1 v_2), from lanes
-    // 3k + (0, 1, 2, 0, 1, 2, 0, 1) of m v and 3k + (0, 0, 0, 1, 1, 1, 2, 2) of v; the ninth
-    // (mv_2 v_2) apart.
-    __m512i ia[8], ib[8];
-    for (int k = 0; k < 8; ++k) {
-        alignas(64) long long xa[8], xb[8];
-        const int pa[8] = {0, 1, 2, 0, 1, 2, 0, 1}, pb[8] = {0, 0, 0, 1, 1, 1, 2, 2};
-        for (int l = 0; l < 8; ++l) {
-            xa[l] = 3 * k + pa[l];
-            xb[l] = 3 * k + pb[l];
+namespace {
+
+/// m v v^T added sphere by sphere, in sphere order, into the column-major mvv (kick_avx512).
+/// Per sphere k of a block, the first eight products in the order of mvv (mv_0 v_0, mv_1 v_0,
+/// mv_2 v_0, mv_0 v_1, ..., mv_1 v_2) come from lanes 3k + (0, 1, 2, 0, 1, 2, 0, 1) of m v and
+/// 3k + (0, 0, 0, 1, 1, 1, 2, 2) of v; the ninth (mv_2 v_2) apart.
+class KineticSum {
+  public:
+    explicit KineticSum(const double mvv[9]) {
+        for (int k = 0; k < 8; ++k) {
+            alignas(64) long long xa[8], xb[8];
+            const int pa[8] = {0, 1, 2, 0, 1, 2, 0, 1}, pb[8] = {0, 0, 0, 1, 1, 1, 2, 2};
+            for (int l = 0; l < 8; ++l) {
+                xa[l] = 3 * k + pa[l];
+                xb[l] = 3 * k + pb[l];
+            }
+            ia_[k] = _mm512_load_si512(xa);
+            ib_[k] = _mm512_load_si512(xb);
         }
-        ia[k] = _mm512_load_si512(xa);
-        ib[k] = _mm512_load_si512(xb);
+        alignas(64) double acc8[8] = {mvv[0], mvv[1], mvv[2], mvv[3],
+                                      mvv[4], mvv[5], mvv[6], mvv[7]};
+        acc_ = _mm512_load_pd(acc8);
+        acc22_ = mvv[8];
     }
-    alignas(64) double acc8[8] = {mvv[0], mvv[1], mvv[2], mvv[3], mvv[4], mvv[5], mvv[6], mvv[7]};
-    __m512d acc = _mm512_load_pd(acc8);
-    double acc22 = mvv[8];
-    int i = 0;
-    for (; i + 8 <= n; i += 8) {
-        const __m512d m8 = _mm512_loadu_pd(mass + i);
-        const __m512d dm8 = _mm512_loadu_pd(dt_over_m + i);
-        const __m512d dI8 = _mm512_loadu_pd(dt_over_I + i);
-        alignas(64) double vm[32], mv[32]; // vmid and m vmid of the block (+8: whole loads)
-        const __m512i S[3] = {S0, S1, S2};
-        for (int q = 0; q < 3; ++q) {
-            const int o = 3 * i + 8 * q;
-            const __m512d vold = _mm512_loadu_pd(v + o);
-            const __m512d vnew =
-                _mm512_add_pd(vold, _mm512_mul_pd(spread(S[q], dm8), _mm512_loadu_pd(F + o)));
-            _mm512_storeu_pd(v + o, vnew);
-            const __m512d wn = _mm512_add_pd(
-                _mm512_loadu_pd(w + o), _mm512_mul_pd(spread(S[q], dI8), _mm512_loadu_pd(Q + o)));
-            _mm512_storeu_pd(w + o, wn);
-            const __m512d vmid = _mm512_mul_pd(half, _mm512_add_pd(vold, vnew));
-            _mm512_store_pd(vm + 8 * q, vmid);
-            _mm512_store_pd(mv + 8 * q, _mm512_mul_pd(spread(S[q], m8), vmid));
-        }
-        // Sphere by sphere, in order: the sums are the scalar loop's.
+    /// The eight spheres of a block: vm and mv hold their vmid and m vmid (24 doubles each,
+    /// 64-byte aligned, 32 long).
+    void add_block(const double* vm, const double* mv) {
         const __m512d vm0 = _mm512_load_pd(vm), vm1 = _mm512_load_pd(vm + 8),
                       vm2 = _mm512_load_pd(vm + 16);
         const __m512d mv0 = _mm512_load_pd(mv), mv1 = _mm512_load_pd(mv + 8),
@@ -181,33 +165,126 @@ void kick_avx512(double* v, double* w, const double* F, const double* Q, const d
             const __m512d a1 = q == 0 ? mv1 : mv2;
             const __m512d b0 = q == 0 ? vm0 : (q == 1 ? vm1 : vm2);
             const __m512d b1 = q == 0 ? vm1 : vm2;
-            const __m512i sa = _mm512_sub_epi64(ia[k], _mm512_set1_epi64(8 * q));
-            const __m512i sb = _mm512_sub_epi64(ib[k], _mm512_set1_epi64(8 * q));
+            const __m512i sa = _mm512_sub_epi64(ia_[k], _mm512_set1_epi64(8 * q));
+            const __m512i sb = _mm512_sub_epi64(ib_[k], _mm512_set1_epi64(8 * q));
             const __m512d A = _mm512_permutex2var_pd(a0, sa, a1);
             const __m512d B = _mm512_permutex2var_pd(b0, sb, b1);
-            acc = _mm512_add_pd(acc, _mm512_mul_pd(A, B));
-            acc22 += mv[3 * k + 2] * vm[3 * k + 2];
+            acc_ = _mm512_add_pd(acc_, _mm512_mul_pd(A, B));
+            acc22_ += mv[3 * k + 2] * vm[3 * k + 2];
         }
     }
-    _mm512_store_pd(acc8, acc);
-    for (int e = 0; e < 8; ++e)
-        mvv[e] = acc8[e];
-    mvv[8] = acc22;
-    for (; i < n; ++i) {
-        double* vi = v + 3 * i;
-        double* wi = w + 3 * i;
-        double vmid[3], mvi[3];
-        for (int a = 0; a < 3; ++a) {
-            const double vold = vi[a];
-            const double vnew = vold + dt_over_m[i] * F[3 * i + a];
-            vi[a] = vnew;
-            wi[a] = wi[a] + dt_over_I[i] * Q[3 * i + a];
-            vmid[a] = 0.5 * (vold + vnew);
-            mvi[a] = mass[i] * vmid[a];
-        }
+    /// The sums so far into mvv, then one sphere more, as the scalar loop adds it.
+    void store(double mvv[9]) const {
+        alignas(64) double acc8[8];
+        _mm512_store_pd(acc8, acc_);
+        for (int e = 0; e < 8; ++e)
+            mvv[e] = acc8[e];
+        mvv[8] = acc22_;
+    }
+    static void add_one(const double mvi[3], const double vmid[3], double mvv[9]) {
         for (int a = 0; a < 3; ++a)
             for (int b = 0; b < 3; ++b)
                 mvv[a + 3 * b] += mvi[a] * vmid[b];
+    }
+
+  private:
+    __m512i ia_[8], ib_[8];
+    __m512d acc_;
+    double acc22_;
+};
+
+/// v += dt_over_m F and w += dt_over_I Q for the block of 8 spheres at i; its vmid into vm (24
+/// doubles) and, WithMass, m vmid into mv (24 aligned doubles).
+template <bool WithMass>
+inline void kick_block(double* v, double* w, const double* F, const double* Q,
+                       const double* dt_over_m, const double* dt_over_I, int i, double* vm,
+                       const double* mass, double* mv) {
+    const __m512i S[3] = {spread_index(0), spread_index(1), spread_index(2)};
+    const __m512d half = _mm512_set1_pd(0.5);
+    const __m512d dm8 = _mm512_loadu_pd(dt_over_m + i);
+    const __m512d dI8 = _mm512_loadu_pd(dt_over_I + i);
+    __m512d m8 = _mm512_setzero_pd();
+    if constexpr (WithMass) m8 = _mm512_loadu_pd(mass + i);
+    for (int q = 0; q < 3; ++q) {
+        const int o = 3 * i + 8 * q;
+        const __m512d vold = _mm512_loadu_pd(v + o);
+        const __m512d vnew =
+            _mm512_add_pd(vold, _mm512_mul_pd(spread(S[q], dm8), _mm512_loadu_pd(F + o)));
+        _mm512_storeu_pd(v + o, vnew);
+        const __m512d wn = _mm512_add_pd(_mm512_loadu_pd(w + o),
+                                         _mm512_mul_pd(spread(S[q], dI8), _mm512_loadu_pd(Q + o)));
+        _mm512_storeu_pd(w + o, wn);
+        const __m512d vmid = _mm512_mul_pd(half, _mm512_add_pd(vold, vnew));
+        _mm512_storeu_pd(vm + 8 * q, vmid);
+        if constexpr (WithMass) _mm512_store_pd(mv + 8 * q, _mm512_mul_pd(spread(S[q], m8), vmid));
+    }
+}
+
+/// The scalar loop of one sphere: its velocities, and its vmid (and, WithMass, m vmid) into
+/// vmid (mvi).
+template <bool WithMass>
+inline void kick_one(double* v, double* w, const double* F, const double* Q,
+                     const double* dt_over_m, const double* dt_over_I, int i, double vmid[3],
+                     const double* mass, double mvi[3]) {
+    double* vi = v + 3 * i;
+    double* wi = w + 3 * i;
+    for (int a = 0; a < 3; ++a) {
+        const double vold = vi[a];
+        const double vnew = vold + dt_over_m[i] * F[3 * i + a];
+        vi[a] = vnew;
+        wi[a] = wi[a] + dt_over_I[i] * Q[3 * i + a];
+        vmid[a] = 0.5 * (vold + vnew);
+        if constexpr (WithMass) mvi[a] = mass[i] * vmid[a];
+    }
+}
+
+} // namespace
+
+void kick_avx512(double* v, double* w, const double* F, const double* Q, const double* dt_over_m,
+                 const double* dt_over_I, const double* mass, int n, double mvv[9]) {
+    KineticSum sum(mvv);
+    int i = 0;
+    for (; i + 8 <= n; i += 8) {
+        alignas(64) double vm[32], mv[32]; // vmid and m vmid of the block (+8: whole loads)
+        kick_block<true>(v, w, F, Q, dt_over_m, dt_over_I, i, vm, mass, mv);
+        sum.add_block(vm, mv); // sphere by sphere, in order: the scalar loop's sums
+    }
+    sum.store(mvv);
+    for (; i < n; ++i) {
+        double vmid[3], mvi[3];
+        kick_one<true>(v, w, F, Q, dt_over_m, dt_over_I, i, vmid, mass, mvi);
+        KineticSum::add_one(mvi, vmid, mvv);
+    }
+}
+
+void kick_store_avx512(double* v, double* w, const double* F, const double* Q,
+                       const double* dt_over_m, const double* dt_over_I, int n, double* vmid) {
+    int i = 0;
+    for (; i + 8 <= n; i += 8)
+        kick_block<false>(v, w, F, Q, dt_over_m, dt_over_I, i, vmid + 3 * i, nullptr, nullptr);
+    for (; i < n; ++i)
+        kick_one<false>(v, w, F, Q, dt_over_m, dt_over_I, i, vmid + 3 * i, nullptr, nullptr);
+}
+
+void kinetic_sum_avx512(const double* vmid, const double* mass, int n, double mvv[9]) {
+    const __m512i S[3] = {spread_index(0), spread_index(1), spread_index(2)};
+    KineticSum sum(mvv);
+    int i = 0;
+    for (; i + 8 <= n; i += 8) {
+        alignas(64) double vm[32], mv[32];
+        const __m512d m8 = _mm512_loadu_pd(mass + i);
+        for (int q = 0; q < 3; ++q) {
+            const __m512d x = _mm512_loadu_pd(vmid + 3 * i + 8 * q);
+            _mm512_store_pd(vm + 8 * q, x);
+            _mm512_store_pd(mv + 8 * q, _mm512_mul_pd(spread(S[q], m8), x));
+        }
+        sum.add_block(vm, mv);
+    }
+    sum.store(mvv);
+    for (; i < n; ++i) {
+        const double* x = vmid + 3 * i;
+        const double mvi[3] = {mass[i] * x[0], mass[i] * x[1], mass[i] * x[2]};
+        KineticSum::add_one(mvi, x, mvv);
     }
 }
 
