@@ -474,6 +474,15 @@ void Engine::contact_pass(Touching& buf) {
 }
 
 namespace {
+/// Asks for the cache line of p for writing (PREFETCHW; a no-op on x86-64 CPUs without it).
+inline void prefetch_write(const void* p) {
+#if defined(__x86_64__)
+    asm volatile("prefetchw %0" : : "m"(*static_cast<const char*>(p)));
+#else
+    (void)p;
+#endif
+}
+
 /// x where `on`, +0 otherwise, by masking the bits (a stale slot is never read as a number).
 inline Vec3 masked(const Vec3& x, unsigned char on) {
     const std::uint64_t m = 0 - static_cast<std::uint64_t>(on != 0);
@@ -505,6 +514,22 @@ void Engine::prefetch_foreign(int t) const {
 #else
     (void)t;
 #endif
+}
+
+void Engine::prefetch_shared_for_write(int t, bool positions) const {
+    // Thread t's late spheres are those a lower thread reads in its pair pass: their lines of r,
+    // v (drift) and of v, omega (late kick) are in the reader's cache too. Asked for writing all
+    // at once, the lines' ownership moves in parallel instead of one store at a time.
+    const Vec3* r = p_.r.data();
+    const Vec3* v = p_.v.data();
+    const Vec3* w = p_.omega.data();
+    for (const auto& [i0, i1] : kick_runs_[t][1])
+        for (int i = i0; i < i1 + 2; i += 2) {
+            const int j = std::min(i, i1 - 1);
+            if (positions) prefetch_write(r + j);
+            prefetch_write(v + j);
+            if (!positions) prefetch_write(w + j);
+        }
 }
 
 void Engine::add_deferred(int s0, int s1) {
@@ -843,6 +868,7 @@ void Engine::run_threads(long steps) {
         for (long s = 0; s < steps; ++s) {
             {
                 const int a = bounds_[t], b = bounds_[t + 1];
+                if (t > 0) prefetch_shared_for_write(t, true);
                 const double vmax2 = drift(a, b, ratio);
                 over_[t] = rebuild_due(t, a, b, ratio, vmax2);
             }
@@ -887,6 +913,7 @@ void Engine::run_threads(long steps) {
             }
             barrier.wait();
             if (t > 0) { // the spheres a lower thread writes: their sums are complete now
+                prefetch_shared_for_write(t, false);
                 for (const auto& [i0, i1] : kick_runs_[t][1]) {
                     add_deferred(i0, i1);
                     kick_store(i0, i1);

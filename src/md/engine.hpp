@@ -115,6 +115,9 @@ class Engine {
     void add_deferred(int s0, int s1);
     /// Asks for the cache lines of foreign_[t] (positions, velocities, spins) at once.
     void prefetch_foreign(int t) const;
+    /// Asks for writing the lines of thread t's late spheres (kick_runs_[t][1]): r and v before
+    /// the drift (positions), v and omega before the late kick.
+    void prefetch_shared_for_write(int t, bool positions) const;
     /// Writes the histories of the kLazy pairs (active_) from the positions.
     void make_lazy_histories();
     void after_build();
