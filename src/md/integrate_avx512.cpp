@@ -196,10 +196,9 @@ class KineticSum {
 /// v += dt_over_m F and w += dt_over_I Q for the block of 8 spheres at i; its vmid into vm (24
 /// doubles) and, WithMass, m vmid into mv (24 aligned doubles).
 template <bool WithMass>
-inline void kick_block(double* v, double* w, const double* F, const double* Q,
+inline void kick_block(const __m512i S[3], double* v, double* w, const double* F, const double* Q,
                        const double* dt_over_m, const double* dt_over_I, int i, double* vm,
                        const double* mass, double* mv) {
-    const __m512i S[3] = {spread_index(0), spread_index(1), spread_index(2)};
     const __m512d half = _mm512_set1_pd(0.5);
     const __m512d dm8 = _mm512_loadu_pd(dt_over_m + i);
     const __m512d dI8 = _mm512_loadu_pd(dt_over_I + i);
@@ -242,11 +241,12 @@ inline void kick_one(double* v, double* w, const double* F, const double* Q,
 
 void kick_avx512(double* v, double* w, const double* F, const double* Q, const double* dt_over_m,
                  const double* dt_over_I, const double* mass, int n, double mvv[9]) {
+    const __m512i S[3] = {spread_index(0), spread_index(1), spread_index(2)};
     KineticSum sum(mvv);
     int i = 0;
     for (; i + 8 <= n; i += 8) {
         alignas(64) double vm[32], mv[32]; // vmid and m vmid of the block (+8: whole loads)
-        kick_block<true>(v, w, F, Q, dt_over_m, dt_over_I, i, vm, mass, mv);
+        kick_block<true>(S, v, w, F, Q, dt_over_m, dt_over_I, i, vm, mass, mv);
         sum.add_block(vm, mv); // sphere by sphere, in order: the scalar loop's sums
     }
     sum.store(mvv);
@@ -259,9 +259,10 @@ void kick_avx512(double* v, double* w, const double* F, const double* Q, const d
 
 void kick_store_avx512(double* v, double* w, const double* F, const double* Q,
                        const double* dt_over_m, const double* dt_over_I, int n, double* vmid) {
+    const __m512i S[3] = {spread_index(0), spread_index(1), spread_index(2)};
     int i = 0;
     for (; i + 8 <= n; i += 8)
-        kick_block<false>(v, w, F, Q, dt_over_m, dt_over_I, i, vmid + 3 * i, nullptr, nullptr);
+        kick_block<false>(S, v, w, F, Q, dt_over_m, dt_over_I, i, vmid + 3 * i, nullptr, nullptr);
     for (; i < n; ++i)
         kick_one<false>(v, w, F, Q, dt_over_m, dt_over_I, i, vmid + 3 * i, nullptr, nullptr);
 }
