@@ -154,15 +154,14 @@ void Engine::assign_writers() {
     }
     // Thread t > 0 kicks the spheres no lower thread writes (or reads: the writer is the lowest
     // thread that lists a sphere) before the barrier after the pair pass, the others after it.
-    kick_runs_.clear();
-    kick_runs_.resize(nt);
+    late_runs_.assign(nt, {});
     for (int t = 1; t < nt; ++t)
-        for (int s = bounds_[t]; s < bounds_[t + 1];) {
-            const int late = own_row_deferred_[s] != 0;
+        for (int s = bounds_[t]; s < bounds_[t + 1]; ++s) {
+            if (own_row_deferred_[s] == 0) continue;
             int e = s + 1;
-            while (e < bounds_[t + 1] && (own_row_deferred_[e] != 0) == (late != 0))
+            while (e < bounds_[t + 1] && own_row_deferred_[e] != 0)
                 ++e;
-            kick_runs_[t][late].push_back({s, e});
+            late_runs_[t].push_back({s, e});
             s = e;
         }
     // Spheres whose writer is not their owner: the writer sums its halves in a block of its
@@ -523,7 +522,7 @@ void Engine::prefetch_shared_for_write(int t, bool positions) const {
     const Vec3* r = p_.r.data();
     const Vec3* v = p_.v.data();
     const Vec3* w = p_.omega.data();
-    for (const auto& [i0, i1] : kick_runs_[t][1])
+    for (const auto& [i0, i1] : late_runs_[t])
         for (int i = i0; i < i1 + 2; i += 2) {
             const int j = std::min(i, i1 - 1);
             if (positions) prefetch_write(r + j);
@@ -683,7 +682,7 @@ void Engine::kick(int i0, int i1, Eigen::Matrix3d& mvv) {
     mvv = acc;
 }
 
-void Engine::kick_store(int i0, int i1) {
+void Engine::kick_store(int i0, int i1, const char* pick, char want) {
     // kick()'s velocity updates, each sphere's vmid stored (vmid_) for kinetic_sum().
     const char* frozen = modes_.frozen.empty() ? nullptr : modes_.frozen.data();
     const Vec3* external = modes_.external_force.empty() ? nullptr : modes_.external_force.data();
@@ -700,11 +699,12 @@ void Engine::kick_store(int i0, int i1) {
             reinterpret_cast<double*>(v + i0), reinterpret_cast<double*>(w + i0),
             reinterpret_cast<const double*>(force + i0),
             reinterpret_cast<const double*>(torque + i0), dt_over_m + i0, dt_over_I + i0, i1 - i0,
-            reinterpret_cast<double*>(vmid + i0));
+            reinterpret_cast<double*>(vmid + i0), pick == nullptr ? nullptr : pick + i0, want);
         return;
     }
 #endif
     for (int i = i0; i < i1; ++i) {
+        if (pick != nullptr && pick[i] != want) continue;
         if (frozen != nullptr && frozen[i]) { // kinetic_sum() skips it
             v[i].setZero();
             w[i].setZero();
@@ -908,16 +908,14 @@ void Engine::run_threads(long steps) {
                 kick(a, b, mine.sum);
                 mine.step.store(s, std::memory_order_release);
             } else { // the spheres no lower thread writes or reads
-                for (const auto& [i0, i1] : kick_runs_[t][0])
-                    kick_store(i0, i1);
+                kick_store(a, b, own_row_deferred_.data(), 0);
             }
             barrier.wait();
             if (t > 0) { // the spheres a lower thread writes: their sums are complete now
                 prefetch_shared_for_write(t, false);
-                for (const auto& [i0, i1] : kick_runs_[t][1]) {
+                for (const auto& [i0, i1] : late_runs_[t])
                     add_deferred(i0, i1);
-                    kick_store(i0, i1);
-                }
+                kick_store(a, b, own_row_deferred_.data(), 1);
                 const KineticLink& lower = chain[t - 1];
                 wait_for(lower, s, barrier.limit());
                 mine.sum = lower.sum;

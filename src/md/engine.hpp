@@ -7,7 +7,6 @@
 #include "geometry/packing.hpp"
 #include "neighbor/verlet.hpp"
 
-#include <array>
 #include <limits>
 #include <span>
 #include <utility>
@@ -100,8 +99,9 @@ class Engine {
     bool rebuild_due(int t, int i0, int i1, const Vec3& ratio, double vmax2);
     /// Spheres [i0, i1): v += dt F / m, omega += dt Q / I; adds their m v v^T to mvv.
     void kick(int i0, int i1, Eigen::Matrix3d& mvv);
-    /// kick()'s velocity updates of spheres [i0, i1), their mid-step velocities into vmid_.
-    void kick_store(int i0, int i1);
+    /// kick()'s velocity updates of spheres [i0, i1) (those with pick[i] == want), their
+    /// mid-step velocities into vmid_.
+    void kick_store(int i0, int i1, const char* pick = nullptr, char want = 0);
     /// kick()'s m v v^T sum over spheres [i0, i1) from vmid_, added to mvv.
     void kinetic_sum(int i0, int i1, Eigen::Matrix3d& mvv) const;
     void finish_step(const Eigen::Matrix3d& mvv);
@@ -115,7 +115,7 @@ class Engine {
     void add_deferred(int s0, int s1);
     /// Asks for the cache lines of foreign_[t] (positions, velocities, spins) at once.
     void prefetch_foreign(int t) const;
-    /// Asks for writing the lines of thread t's late spheres (kick_runs_[t][1]): r and v before
+    /// Asks for writing the lines of thread t's late spheres (late_runs_[t]): r and v before
     /// the drift (positions), v and omega before the late kick.
     void prefetch_shared_for_write(int t, bool positions) const;
     /// Writes the histories of the kLazy pairs (active_) from the positions.
@@ -174,9 +174,9 @@ class Engine {
     /// Per thread: the other threads' spheres its rows reach, one per cache line of r (and of
     /// v and omega, at the same offsets), ascending (prefetch_foreign()).
     std::vector<std::vector<int>> foreign_;
-    /// Per thread t > 0: the runs of its spheres kicked before ([0]) and after ([1]) the
+    /// Per thread t > 0: the runs of its late spheres (own_row_deferred_), kicked after the
     /// barrier that ends the pair pass (run_threads()).
-    std::vector<std::array<std::vector<std::pair<int, int>>, 2>> kick_runs_;
+    std::vector<std::vector<std::pair<int, int>>> late_runs_;
     std::vector<Vec3> vmid_; ///< per sphere: mid-step velocity (threads > 1)
     /// Per listed pair: 0, not touching at the last evaluation; kLive, touching, its history in
     /// list_.hist; kLazy, touching, evaluated by the frictionless pass, which writes no history

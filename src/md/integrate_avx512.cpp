@@ -258,13 +258,46 @@ void kick_avx512(double* v, double* w, const double* F, const double* Q, const d
 }
 
 void kick_store_avx512(double* v, double* w, const double* F, const double* Q,
-                       const double* dt_over_m, const double* dt_over_I, int n, double* vmid) {
+                       const double* dt_over_m, const double* dt_over_I, int n, double* vmid,
+                       const char* pick, char want) {
     const __m512i S[3] = {spread_index(0), spread_index(1), spread_index(2)};
+    const __m512d half = _mm512_set1_pd(0.5);
     int i = 0;
-    for (; i + 8 <= n; i += 8)
-        kick_block<false>(S, v, w, F, Q, dt_over_m, dt_over_I, i, vmid + 3 * i, nullptr, nullptr);
+    for (; i + 8 <= n; i += 8) {
+        // The picked spheres of the block, and the lanes of their components (sphere k: lanes
+        // 3k .. 3k + 2 of the block's 24): the others' lanes are computed and not stored.
+        unsigned m = 0xFFu;
+        if (pick != nullptr) {
+            m = 0;
+            for (int k = 0; k < 8; ++k)
+                m |= static_cast<unsigned>(pick[i + k] == want) << k;
+            if (m == 0) continue;
+        }
+        __mmask8 lanes[3];
+        for (int q = 0; q < 3; ++q) {
+            unsigned x = 0;
+            for (int l = 0; l < 8; ++l)
+                x |= ((m >> ((8 * q + l) / 3)) & 1u) << l;
+            lanes[q] = static_cast<__mmask8>(x);
+        }
+        const __m512d dm8 = _mm512_loadu_pd(dt_over_m + i);
+        const __m512d dI8 = _mm512_loadu_pd(dt_over_I + i);
+        for (int q = 0; q < 3; ++q) {
+            const int o = 3 * i + 8 * q;
+            const __m512d vold = _mm512_loadu_pd(v + o);
+            const __m512d vnew =
+                _mm512_add_pd(vold, _mm512_mul_pd(spread(S[q], dm8), _mm512_loadu_pd(F + o)));
+            _mm512_mask_storeu_pd(v + o, lanes[q], vnew);
+            const __m512d wn = _mm512_add_pd(
+                _mm512_loadu_pd(w + o), _mm512_mul_pd(spread(S[q], dI8), _mm512_loadu_pd(Q + o)));
+            _mm512_mask_storeu_pd(w + o, lanes[q], wn);
+            _mm512_mask_storeu_pd(vmid + o, lanes[q],
+                                  _mm512_mul_pd(half, _mm512_add_pd(vold, vnew)));
+        }
+    }
     for (; i < n; ++i)
-        kick_one<false>(v, w, F, Q, dt_over_m, dt_over_I, i, vmid + 3 * i, nullptr, nullptr);
+        if (pick == nullptr || pick[i] == want)
+            kick_one<false>(v, w, F, Q, dt_over_m, dt_over_I, i, vmid + 3 * i, nullptr, nullptr);
 }
 
 void kinetic_sum_avx512(const double* vmid, const double* mass, int n, double mvv[9]) {
