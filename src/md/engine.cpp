@@ -636,88 +636,78 @@ bool Engine::rebuild_due(int t, int i0, int i1, const Vec3& ratio, double vmax2)
     return false;
 }
 
+Engine::KickArrays Engine::kick_arrays() {
+    // Locals, not members, in the loops (drift(): stores could alias them).
+    return {p_.v.data(),
+            p_.omega.data(),
+            force_.data(),
+            torque_.data(),
+            modes_.external_force.empty() ? nullptr : modes_.external_force.data(),
+            modes_.frozen.empty() ? nullptr : modes_.frozen.data(),
+            dt_over_m_.data(),
+            dt_over_I_.data()};
+}
+
+inline bool Engine::kick_sphere(const KickArrays& k, int i, Vec3& vmid) {
+    if (k.frozen != nullptr && k.frozen[i]) {
+        k.v[i].setZero();
+        k.w[i].setZero();
+        return false;
+    }
+    Vec3 F = k.force[i];
+    if (k.external != nullptr) F += k.external[i];
+    const Vec3 vold = k.v[i];
+    const Vec3 vnew = vold + k.dt_over_m[i] * F;
+    k.v[i] = vnew;
+    k.w[i] += k.dt_over_I[i] * k.torque[i];
+    vmid = 0.5 * (vold + vnew);
+    return true;
+}
+
 void Engine::kick(int i0, int i1, Eigen::Matrix3d& mvv) {
     // The kinetic stress uses the mean of the two half-step velocities (time t); m v v^T is
     // added to mvv sphere by sphere in sphere order (run_threads() passes the sum of the lower
     // ranges, so every thread count adds the same terms in the same order).
-    const char* frozen = modes_.frozen.empty() ? nullptr : modes_.frozen.data();
-    const Vec3* external = modes_.external_force.empty() ? nullptr : modes_.external_force.data();
-    // Locals, not members, in the loop (drift(): stores could alias them); the sum in a local
-    // too (registers, not a chain through memory): the same additions in the same order.
-    Vec3* v = p_.v.data();
-    Vec3* w = p_.omega.data();
-    const Vec3* force = force_.data();
-    const Vec3* torque = torque_.data();
-    const double* dt_over_m = dt_over_m_.data();
-    const double* dt_over_I = dt_over_I_.data();
+    const KickArrays k = kick_arrays();
     const double* mass = mass_.data();
 #if defined(__x86_64__)
-    if (isa_ == contact::Isa::avx512 && frozen == nullptr &&
-        external == nullptr) { // 8 spheres per instruction, into mvv's storage
+    if (isa_ == contact::Isa::avx512 && k.frozen == nullptr &&
+        k.external == nullptr) { // 8 spheres per instruction, into mvv's storage
         // (Addresses by arithmetic: i0 may be the end of the arrays, an empty range.)
-        integrate_detail::kick_avx512(reinterpret_cast<double*>(v + i0),
-                                      reinterpret_cast<double*>(w + i0),
-                                      reinterpret_cast<const double*>(force + i0),
-                                      reinterpret_cast<const double*>(torque + i0), dt_over_m + i0,
-                                      dt_over_I + i0, mass + i0, i1 - i0, mvv.data());
+        integrate_detail::kick_avx512(
+            reinterpret_cast<double*>(k.v + i0), reinterpret_cast<double*>(k.w + i0),
+            reinterpret_cast<const double*>(k.force + i0),
+            reinterpret_cast<const double*>(k.torque + i0), k.dt_over_m + i0, k.dt_over_I + i0,
+            mass + i0, i1 - i0, mvv.data());
         return;
     }
 #endif
-    Eigen::Matrix3d acc = mvv;
+    Eigen::Matrix3d acc = mvv; // in registers, not a chain through memory: the same additions
     for (int i = i0; i < i1; ++i) {
-        if (frozen != nullptr && frozen[i]) {
-            v[i].setZero();
-            w[i].setZero();
-            continue;
-        }
-        Vec3 F = force[i];
-        if (external != nullptr) F += external[i];
-        const Vec3 vold = v[i];
-        const Vec3 vnew = vold + dt_over_m[i] * F;
-        v[i] = vnew;
-        w[i] += dt_over_I[i] * torque[i];
-        const Vec3 vmid = 0.5 * (vold + vnew);
-        acc.noalias() += mass[i] * vmid * vmid.transpose();
+        Vec3 vmid;
+        if (kick_sphere(k, i, vmid)) acc.noalias() += mass[i] * vmid * vmid.transpose();
     }
     mvv = acc;
 }
 
 void Engine::kick_store(int i0, int i1, const char* pick, char want) {
-    // kick()'s velocity updates, each sphere's vmid stored (vmid_) for kinetic_sum().
-    const char* frozen = modes_.frozen.empty() ? nullptr : modes_.frozen.data();
-    const Vec3* external = modes_.external_force.empty() ? nullptr : modes_.external_force.data();
-    Vec3* v = p_.v.data();
-    Vec3* w = p_.omega.data();
-    const Vec3* force = force_.data();
-    const Vec3* torque = torque_.data();
-    const double* dt_over_m = dt_over_m_.data();
-    const double* dt_over_I = dt_over_I_.data();
+    // kick()'s velocity updates, each sphere's vmid stored (vmid_) for kinetic_sum(), which
+    // skips the frozen spheres as kick() does.
+    const KickArrays k = kick_arrays();
     Vec3* vmid = vmid_.data();
 #if defined(__x86_64__)
-    if (isa_ == contact::Isa::avx512 && frozen == nullptr && external == nullptr) {
+    if (isa_ == contact::Isa::avx512 && k.frozen == nullptr && k.external == nullptr) {
         integrate_detail::kick_store_avx512(
-            reinterpret_cast<double*>(v + i0), reinterpret_cast<double*>(w + i0),
-            reinterpret_cast<const double*>(force + i0),
-            reinterpret_cast<const double*>(torque + i0), dt_over_m + i0, dt_over_I + i0, i1 - i0,
-            reinterpret_cast<double*>(vmid + i0), pick == nullptr ? nullptr : pick + i0, want);
+            reinterpret_cast<double*>(k.v + i0), reinterpret_cast<double*>(k.w + i0),
+            reinterpret_cast<const double*>(k.force + i0),
+            reinterpret_cast<const double*>(k.torque + i0), k.dt_over_m + i0, k.dt_over_I + i0,
+            i1 - i0, reinterpret_cast<double*>(vmid + i0), pick == nullptr ? nullptr : pick + i0,
+            want);
         return;
     }
 #endif
-    for (int i = i0; i < i1; ++i) {
-        if (pick != nullptr && pick[i] != want) continue;
-        if (frozen != nullptr && frozen[i]) { // kinetic_sum() skips it
-            v[i].setZero();
-            w[i].setZero();
-            continue;
-        }
-        Vec3 F = force[i];
-        if (external != nullptr) F += external[i];
-        const Vec3 vold = v[i];
-        const Vec3 vnew = vold + dt_over_m[i] * F;
-        v[i] = vnew;
-        w[i] += dt_over_I[i] * torque[i];
-        vmid[i] = 0.5 * (vold + vnew);
-    }
+    for (int i = i0; i < i1; ++i)
+        if (pick == nullptr || pick[i] == want) kick_sphere(k, i, vmid[i]);
 }
 
 void Engine::kinetic_sum(int i0, int i1, Eigen::Matrix3d& mvv) const {

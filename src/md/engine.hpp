@@ -99,6 +99,21 @@ class Engine {
     bool rebuild_due(int t, int i0, int i1, const Vec3& ratio, double vmax2);
     /// Spheres [i0, i1): v += dt F / m, omega += dt Q / I; adds their m v v^T to mvv.
     void kick(int i0, int i1, Eigen::Matrix3d& mvv);
+    /// The arrays a kick reads and writes, and the scalar kick of sphere i: v += dt F / m (F
+    /// with its external push), omega += dt Q / I, its mid-step velocity into vmid; a frozen
+    /// sphere's velocities are zeroed instead (returns false).
+    struct KickArrays {
+        Vec3* v;
+        Vec3* w;
+        const Vec3* force;
+        const Vec3* torque;
+        const Vec3* external;
+        const char* frozen;
+        const double* dt_over_m;
+        const double* dt_over_I;
+    };
+    KickArrays kick_arrays();
+    static bool kick_sphere(const KickArrays& k, int i, Vec3& vmid);
     /// kick()'s velocity updates of spheres [i0, i1) (those with pick[i] == want), their
     /// mid-step velocities into vmid_.
     void kick_store(int i0, int i1, const char* pick = nullptr, char want = 0);
