@@ -8,6 +8,7 @@
 #include "md/engine.hpp"
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cstdint>
@@ -104,4 +105,42 @@ TEST(Threads, OneTwoAndThreeThreadsGiveTheSameBits) {
                 ASSERT_EQ(t.p.contacts[k].T, one.p.contacts[k].T) << "contact " << k;
         }
     }
+}
+
+TEST(Threads, AThreadedRunGivenFewerThreadsStopsWithAMessage) {
+    // A run asking for 2 threads inside an active parallel region gets a team of 1 (nesting
+    // off): it must say so instead of waiting at its barriers for a thread that never comes
+    // (or skipping the second thread's rows), and leave the packing as it was.
+    Packing p = gas(false);
+    p.cell.Ldot = Vec3(-1e-3, -2e-3, -1e-3); // a cell in motion: a drift would change L
+    const Packing before = p;
+    md::Options o;
+    o.threads = 2;
+    o.stress_control = true;
+    md::Engine e(p, o);
+    const int levels = omp_get_max_active_levels();
+    omp_set_max_active_levels(1);
+    std::string message;
+    int team = 0;
+#pragma omp parallel num_threads(2)
+    {
+#pragma omp master
+        {
+            team = omp_get_num_threads();
+            try {
+                e.run(10);
+            } catch (const std::runtime_error& x) {
+                message = x.what();
+            }
+        }
+    }
+    omp_set_max_active_levels(levels);
+    if (team < 2) GTEST_SKIP() << "OpenMP gave the outer region one thread";
+    EXPECT_NE(message.find("asked for 2 threads, OpenMP gave 1"), std::string::npos) << message;
+    EXPECT_EQ(p.steps, before.steps);
+    EXPECT_EQ(p.r, before.r);
+    EXPECT_EQ(p.cell.L, before.cell.L);
+    // Outside the region the same engine runs.
+    e.run(10);
+    EXPECT_EQ(p.steps, before.steps + 10);
 }

@@ -16,6 +16,7 @@
 #include <exception>
 #include <memory>
 #include <stdexcept>
+#include <string>
 #include <thread>
 #include <utility>
 
@@ -849,13 +850,27 @@ void Engine::run_threads(long steps) {
     disp_bound_.assign(nt, std::numeric_limits<double>::infinity());
     const auto chain = std::make_unique<KineticLink[]>(nt);
     SpinBarrier barrier(nt);
+    const Cell cell_before = p_.cell; // restored if the team is short (below)
     Vec3 ratio = drift_cell();
     std::exception_ptr error;
     bool stop = false;
+    bool short_team = false;
 #pragma omp parallel num_threads(nt)
     {
         const int t = omp_get_thread_num();
-        for (long s = 0; s < steps; ++s) {
+        // Every range of rows needs its thread, and the barriers wait for nt arrivals: with
+        // fewer (a region nested in another, OMP_THREAD_LIMIT, OMP_DYNAMIC) no step is run.
+        const bool team_complete = omp_get_num_threads() == nt;
+        if (!team_complete && t == 0) {
+            short_team = true;
+            error = std::make_exception_ptr(std::runtime_error(
+                "md::Engine: asked for " + std::to_string(nt) + " threads, OpenMP gave " +
+                std::to_string(omp_get_num_threads()) +
+                " (a run inside another parallel region, OMP_THREAD_LIMIT or OMP_DYNAMIC); "
+                "run with --threads " +
+                std::to_string(omp_get_num_threads()) + " or without the limit"));
+        }
+        for (long s = 0; team_complete && s < steps; ++s) {
             {
                 const int a = bounds_[t], b = bounds_[t + 1];
                 if (t > 0) prefetch_shared_for_write(t, true);
@@ -922,6 +937,7 @@ void Engine::run_threads(long steps) {
             barrier.wait();
         }
     }
+    if (short_team) p_.cell = cell_before; // no step was run
     if (error) std::rethrow_exception(error);
 }
 
