@@ -114,9 +114,9 @@ class Engine {
     };
     KickArrays kick_arrays();
     static bool kick_sphere(const KickArrays& k, int i, Vec3& vmid);
-    /// kick()'s velocity updates of spheres [i0, i1) (those with pick[i] == want), their
+    /// kick()'s velocity updates of the spheres of [i0, i1) with pick[i] == want, their
     /// mid-step velocities into vmid_.
-    void kick_store(int i0, int i1, const char* pick = nullptr, char want = 0);
+    void kick_store(int i0, int i1, const char* pick, char want);
     /// kick()'s m v v^T sum over spheres [i0, i1) from vmid_, added to mvv.
     void kinetic_sum(int i0, int i1, Eigen::Matrix3d& mvv) const;
     void finish_step(const Eigen::Matrix3d& mvv);
