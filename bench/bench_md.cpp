@@ -8,6 +8,7 @@
 //                                 the spheres before the timed phase (1 shuffled, as after a
 //                                 melt; 2 along a Morton curve; see renumbered())
 #include "geometry/lattice.hpp"
+#include "geometry/renumber.hpp"
 #include "io/packing_file.hpp"
 #include "md/engine.hpp"
 #include "neighbor/verlet.hpp"
@@ -79,7 +80,8 @@ BENCHMARK(BM_DenseStep)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)->UseRealT
 
 /// The dense packing with its spheres renumbered: `order` 0 keeps the lattice-derived numbers,
 /// 1 shuffles them (as after a melt: neighbours in space are far apart in memory), 2 sorts them
-/// along a Morton curve of cells of one diameter.
+/// along a Morton curve of cells of one diameter, 3 as the runs renumber them
+/// (geometry/renumber.hpp: bins of a diameter, z slowest).
 Packing renumbered(const Packing& q, int order) {
     const int n = static_cast<int>(q.size());
     std::vector<int> perm(n);
@@ -107,31 +109,11 @@ Packing renumbered(const Packing& q, int order) {
         for (int i = 0; i < n; ++i)
             keys[i] = key(i);
         std::sort(perm.begin(), perm.end(), [&](int x, int y) { return keys[x] < keys[y]; });
-    } else if (order == 3) { // cells of about a diameter, z slowest, x fastest
-        std::vector<std::uint64_t> keys(n);
-        for (int i = 0; i < n; ++i) {
-            std::uint64_t k = 0;
-            for (int a = 2; a >= 0; --a) {
-                const int m = std::max(1, static_cast<int>(q.cell.L[a] / (2.0 * q.R[0])));
-                k = k * 1024 + static_cast<std::uint64_t>(q.r[i][a] / q.cell.L[a] * m);
-            }
-            keys[i] = k;
-        }
-        std::stable_sort(perm.begin(), perm.end(), [&](int x, int y) { return keys[x] < keys[y]; });
+    } else if (order == 3) {
+        perm = spatial_order(q);
     }
     Packing p = q;
-    std::vector<int> inv(n);
-    for (int i = 0; i < n; ++i) {
-        p.r[i] = q.r[perm[i]];
-        p.v[i] = q.v[perm[i]];
-        p.omega[i] = q.omega[perm[i]];
-        p.R[i] = q.R[perm[i]];
-        inv[perm[i]] = i;
-    }
-    for (auto& c : p.contacts) {
-        c.i = inv[c.i];
-        c.j = inv[c.j];
-    }
+    renumber(p, perm);
     return p;
 }
 

@@ -196,6 +196,48 @@ TEST(Formats, TextRoundTripsAreExact) {
     }
 }
 
+TEST(Formats, ExportsListSpheresByIdAndLammpsKeepsTheIds) {
+    // A packing as a checkpoint in the middle of equilibrate holds it: renumbered, with ids.
+    ASSERT_TRUE(equilibrated().id.empty()) << "equilibrate should leave the spheres in id order";
+    Packing p = equilibrated();
+    renumber(p, spatial_order(p));
+    ASSERT_FALSE(std::is_sorted(p.id.begin(), p.id.end())) << "expected a renumbered packing";
+    // HDF5: the engine's order with the ids.
+    const std::string h5 = tmp("ids.h5");
+    io::write_any(h5, p, io::Format::h5);
+    EXPECT_EQ(io::read_any(h5).packing.id, p.id);
+    // xyz (no id column): sphere of id k on row k.
+    const std::string xyz = tmp("ids.xyz");
+    io::write_any(xyz, p, io::Format::xyz);
+    const Packing x = io::read_any(xyz).packing;
+    ASSERT_EQ(x.size(), p.size());
+    EXPECT_TRUE(x.id.empty());
+    for (std::size_t k = 0; k < p.size(); ++k)
+        EXPECT_EQ(x.r[p.id[k] - 1], p.r[k]) << "id " << p.id[k];
+    // LAMMPS ids that are not 1..n (a user's file) come in as ids and go out unchanged.
+    Packing q = io::in_id_order(p);
+    EXPECT_TRUE(q.id.empty()) << "back in id order, ids 1..n are dropped";
+    q.id.resize(q.size());
+    for (std::size_t k = 0; k < q.size(); ++k)
+        q.id[k] = 1000 + 3 * static_cast<std::int64_t>(k);
+    for (io::Format f : {io::Format::lammps_data, io::Format::lammps_dump}) {
+        SCOPED_TRACE(io::format_name(f));
+        const std::string path = tmp("ids." + io::format_name(f));
+        io::write_any(path, q, f);
+        const Packing back = io::read_any(path, f).packing;
+        EXPECT_EQ(back.id, q.id);
+        const std::string again = tmp("ids_again." + io::format_name(f));
+        io::write_any(again, back, f);
+        EXPECT_EQ(io::read_any(again, f).packing.id, q.id);
+        std::ifstream a(path);
+        std::string line;
+        int rows = 0;
+        while (std::getline(a, line))
+            rows += line.rfind("1000 ", 0) == 0;
+        EXPECT_GT(rows, 0) << "no atom line starts with the first id";
+    }
+}
+
 TEST(Formats, DumpRoundTripIsExactToAFewUlps) {
     const Packing& p = equilibrated();
     const std::string path = tmp("rt.dump");

@@ -4,6 +4,7 @@
 #include "fixtures.hpp"
 #include "geometry/cell.hpp"
 #include "geometry/pair_search.hpp"
+#include "geometry/renumber.hpp"
 #include "geometry/size_distribution.hpp"
 #include "geometry/steinhardt.hpp"
 #include "geometry/voronoi.hpp"
@@ -13,6 +14,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <random>
 #include <stdexcept>
 #include <tuple>
@@ -348,4 +350,129 @@ TEST(Voronoi, LatticesAndThePoissonMeanCoordination) {
     EXPECT_LT(small, 0.8 * large);
     EXPECT_THROW(radical_voronoi_pairs(big, pts, std::vector<double>(3, 0.1)),
                  std::invalid_argument);
+}
+
+// ------------------------------------------------------------------------------ renumbering
+
+namespace {
+
+/// 40 spheres of distinct radii at random places, with velocities, spins and contacts (i < j)
+/// carrying tangential forces and normals: every field a renumbering must carry along.
+Packing labelled_packing() {
+    std::mt19937_64 rng(77);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    Packing p;
+    p.cell.L = Vec3(6.0, 5.0, 7.0);
+    for (int i = 0; i < 40; ++i) {
+        p.r.push_back(Vec3(u(rng), u(rng), u(rng)).cwiseProduct(p.cell.L));
+        p.v.push_back(Vec3(u(rng), u(rng), u(rng)));
+        p.omega.push_back(Vec3(u(rng), u(rng), u(rng)));
+        p.R.push_back(0.3 + 0.2 * u(rng));
+    }
+    for (int i = 0; i < 40; ++i)
+        for (int j = i + 1; j < 40; j += 7) {
+            ContactState c;
+            c.i = i;
+            c.j = j;
+            c.T = Vec3(u(rng), u(rng), u(rng));
+            c.n = Vec3(u(rng), u(rng), u(rng)).normalized();
+            c.N = u(rng);
+            c.h = 1e-3 * u(rng);
+            p.contacts.push_back(c);
+        }
+    return p;
+}
+
+} // namespace
+
+TEST(Renumber, SpatialOrderIsBinsOfADiameterZSlowestStableWithin) {
+    // Cell 4 x 4 x 4, diameters 1: bins of side 1. Expected: bin (z, y, x) ascending, and the
+    // spheres of one bin in their old order; a stored position outside [0, L) counts wrapped.
+    Packing p;
+    p.cell.L = Vec3(4.0, 4.0, 4.0);
+    p.r = {Vec3(3.5, 0.5, 0.5), Vec3(0.5, 0.5, 3.5), Vec3(0.5, 3.5, 0.5),
+           Vec3(0.5, 0.5, 0.5), Vec3(0.2, 0.2, 0.2), Vec3(-0.5, 0.5, 0.5)};
+    p.R.assign(p.r.size(), 0.5);
+    EXPECT_EQ(spatial_order(p), (std::vector<int>{3, 4, 0, 5, 2, 1}));
+    // The first half of a larger random packing's order lies below the second half in z (to
+    // a bin), which is what gives two threads two slabs.
+    Packing q = labelled_packing();
+    const std::vector<int> o = spatial_order(q);
+    const double bin = q.cell.L.z() / std::floor(q.cell.L.z() / (2.0 * q.max_radius()));
+    double top_of_first = 0.0, bottom_of_second = q.cell.L.z();
+    for (std::size_t k = 0; k < o.size(); ++k) {
+        if (k < o.size() / 2)
+            top_of_first = std::max(top_of_first, q.r[o[k]].z());
+        else
+            bottom_of_second = std::min(bottom_of_second, q.r[o[k]].z());
+    }
+    EXPECT_LT(top_of_first, bottom_of_second + bin);
+}
+
+TEST(Renumber, EverythingFollowsItsSphereAndContactsTurnToIBelowJ) {
+    const Packing p = labelled_packing();
+    std::vector<int> order(p.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::shuffle(order.begin(), order.end(), std::mt19937_64(5));
+    Packing q = p;
+    renumber(q, order);
+    std::vector<int> inv(p.size());
+    for (std::size_t k = 0; k < order.size(); ++k) {
+        inv[order[k]] = static_cast<int>(k);
+        EXPECT_EQ(q.r[k], p.r[order[k]]);
+        EXPECT_EQ(q.v[k], p.v[order[k]]);
+        EXPECT_EQ(q.omega[k], p.omega[order[k]]);
+        EXPECT_EQ(q.R[k], p.R[order[k]]);
+        EXPECT_EQ(q.id[k], order[k] + 1);
+    }
+    ASSERT_EQ(q.contacts.size(), p.contacts.size());
+    for (std::size_t k = 1; k < q.contacts.size(); ++k)
+        EXPECT_LT(std::make_pair(q.contacts[k - 1].i, q.contacts[k - 1].j),
+                  std::make_pair(q.contacts[k].i, q.contacts[k].j));
+    int turned = 0;
+    for (const ContactState& c : p.contacts) {
+        const int a = inv[c.i], b = inv[c.j];
+        const auto it = std::find_if(q.contacts.begin(), q.contacts.end(), [&](const auto& d) {
+            return d.i == std::min(a, b) && d.j == std::max(a, b);
+        });
+        ASSERT_NE(it, q.contacts.end());
+        // The force of the new i on the new j: T and the normal reverse with the pair.
+        const double s = a < b ? 1.0 : -1.0;
+        turned += a > b;
+        EXPECT_EQ(it->T, s * c.T);
+        EXPECT_EQ(it->n, s * c.n);
+        EXPECT_EQ(it->N, c.N);
+        EXPECT_EQ(it->h, c.h);
+    }
+    EXPECT_GT(turned, 0) << "the shuffle should turn some pairs";
+    // Back in id order: the original packing, bit for bit.
+    std::vector<int> back(q.size());
+    std::iota(back.begin(), back.end(), 0);
+    std::sort(back.begin(), back.end(), [&](int x, int y) { return q.id[x] < q.id[y]; });
+    renumber(q, back);
+    EXPECT_EQ(q.r, p.r);
+    EXPECT_EQ(q.omega, p.omega);
+    ASSERT_EQ(q.contacts.size(), p.contacts.size());
+    for (std::size_t k = 0; k < p.contacts.size(); ++k) {
+        EXPECT_EQ(q.contacts[k].i, p.contacts[k].i);
+        EXPECT_EQ(q.contacts[k].j, p.contacts[k].j);
+        EXPECT_EQ(q.contacts[k].T, p.contacts[k].T);
+        EXPECT_EQ(q.contacts[k].n, p.contacts[k].n);
+    }
+    EXPECT_EQ(sphere_ids(q), sphere_ids(p)); // 1..n again (p.id is empty)
+}
+
+TEST(Renumber, RefusesAnOrderThatIsNotAPermutation) {
+    Packing p = labelled_packing();
+    std::vector<int> order(p.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::vector<int> twice = order;
+    twice[3] = 4;
+    std::vector<int> out_of_range = order;
+    out_of_range[0] = static_cast<int>(p.size());
+    std::vector<int> short_one(order.begin(), order.end() - 1);
+    for (const auto& bad : {twice, out_of_range, short_one}) {
+        Packing q = p;
+        EXPECT_THROW(renumber(q, bad), std::invalid_argument);
+    }
 }

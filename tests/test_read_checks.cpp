@@ -2,6 +2,7 @@
 // cannot survive or would report as if it were physics, with a message naming the file, the
 // field and the reason. The HDF5 cases are forged with the C API from a valid file.
 #include "geometry/lattice.hpp"
+#include "geometry/renumber.hpp"
 #include "io/formats.hpp"
 #include "io/lammps_dump.hpp"
 #include "io/packing_file.hpp"
@@ -265,6 +266,35 @@ TEST(ReadChecks, ImpossibleHdf5PackingIsRefused) {
     expect_error(forged(
                      "empty.h5", [](hid_t) {}, empty),
                  {"n = 0"});
+}
+
+TEST(ReadChecks, SphereIdsReadBackAndBadOnesAreRefused) {
+    Packing p = small();
+    std::vector<int> order(p.size());
+    for (std::size_t k = 0; k < order.size(); ++k)
+        order[k] = static_cast<int>(order.size() - 1 - k);
+    renumber(p, order);
+    const std::string good = tmp("ids.h5");
+    io::write_packing(good, p);
+    EXPECT_EQ(io::read_packing(good).id, p.id);
+    expect_error(forged(
+                     "id_twice.h5",
+                     [](hid_t f) { replace_dataset(f, "particles/id", H5T_NATIVE_INT64, {32}, 7); },
+                     p),
+                 {"particles/id", "id 7 is given to two spheres"});
+    expect_error(forged(
+                     "id_zero.h5", [](hid_t f) { set_value(f, "particles/id", 5, 0.0); }, p),
+                 {"particles/id", "sphere 5", "not positive"});
+    expect_error(forged(
+                     "id_short.h5",
+                     [](hid_t f) { replace_dataset(f, "particles/id", H5T_NATIVE_INT64, {31}, 1); },
+                     p),
+                 {"particles/id", "31 rows, expected 32"});
+    expect_error(
+        forged(
+            "id_float.h5",
+            [](hid_t f) { replace_dataset(f, "particles/id", H5T_NATIVE_DOUBLE, {32}, 1); }, p),
+        {"particles/id", "floating-point"});
 }
 
 // Defect 2: the dump reader is the one text reader that must also refuse NaN and inf.

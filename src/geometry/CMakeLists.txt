@@ -1,4 +1,4 @@
-add_library(granpack_geometry STATIC lattice.cpp pair_search.cpp size_distribution.cpp state_check.cpp
+add_library(granpack_geometry STATIC lattice.cpp pair_search.cpp size_distribution.cpp renumber.cpp state_check.cpp
             steinhardt.cpp voronoi.cpp)
 target_link_libraries(granpack_geometry PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
 # voro++ (Debian voro++-dev, no CMake package): the radical Voronoi neighbours.

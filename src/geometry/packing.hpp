@@ -60,6 +60,10 @@ struct Packing {
     std::vector<Vec3> omega;            ///< angular velocities
     std::vector<double> R;              ///< radii (a/2 for the paper's monodisperse samples)
     std::vector<ContactState> contacts; ///< contacts with their tangential history
+    /// The number of each sphere as it was made or imported (1-based, as LAMMPS atom ids; unique),
+    /// which stays with the sphere when md runs renumber the spheres for speed
+    /// (geometry/renumber.hpp); empty: sphere i is number i + 1.
+    std::vector<std::int64_t> id;
 
     Material material;
     double pressure_target = 1.0; ///< Sigma, isotropic, units of P (always 1 in reduced units)

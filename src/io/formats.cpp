@@ -197,14 +197,15 @@ void write_lammps_data(const std::string& path, const Packing& p) {
     o("Atoms # sphere\n\n");
     // mass 8 R^3 = density (4/3) pi R^3: density 6/pi for every sphere
     const double density = 6.0 / M_PI;
+    const std::vector<std::int64_t> id = sphere_ids(p);
     for (std::size_t i = 0; i < p.size(); ++i)
-        o("{} 1 {} {} {} {} {}\n", i + 1, 2.0 * p.R[i], density, p.r[i].x(), p.r[i].y(),
+        o("{} 1 {} {} {} {} {}\n", id[i], 2.0 * p.R[i], density, p.r[i].x(), p.r[i].y(),
           p.r[i].z());
     o("\nVelocities\n\n");
     for (std::size_t i = 0; i < p.size(); ++i) {
         const Vec3 v = i < p.v.size() ? p.v[i] : Vec3::Zero();
         const Vec3 w = i < p.omega.size() ? p.omega[i] : Vec3::Zero();
-        o("{} {} {} {} {} {} {}\n", i + 1, v.x(), v.y(), v.z(), w.x(), w.y(), w.z());
+        o("{} {} {} {} {} {} {}\n", id[i], v.x(), v.y(), v.z(), w.x(), w.y(), w.z());
     }
     o.close();
 }
@@ -355,6 +356,10 @@ Imported read_lammps_data(const std::string& path, const ImportOptions& opt) {
     for (std::size_t k = 1; k < order.size(); ++k)
         if (ids[order[k]] == ids[order[k - 1]])
             rd.fail("atom id " + std::to_string(ids[order[k]]) + " appears twice in Atoms");
+    std::vector<long> sorted_ids;
+    for (std::size_t k : order)
+        sorted_ids.push_back(ids[k]);
+    keep_ids(p, sorted_ids);
     for (std::size_t k : order) {
         Vec3 r;
         for (int a = 0; a < 3; ++a)
@@ -646,11 +651,31 @@ Imported read_any(const std::string& path, const ImportOptions& opt) {
     return read_any(path, *f, opt);
 }
 
-void write_any(const std::string& path, const Packing& p, Format f) {
+void keep_ids(Packing& p, const std::vector<long>& ids) {
+    p.id.clear();
+    for (std::size_t k = 0; k < ids.size(); ++k)
+        if (ids[k] != static_cast<long>(k) + 1) { // not 1..n in order: kept
+            p.id.assign(ids.begin(), ids.end());
+            return;
+        }
+}
+
+Packing in_id_order(const Packing& p) {
+    Packing q = p;
+    renumber_by_id(q);
+    return q;
+}
+
+void write_any(const std::string& path, const Packing& given, Format f) {
+    if (f == Format::h5) {
+        write_packing(path, given); // in the order md left them, with their ids
+        return;
+    }
+    // The exchange formats list the spheres by id: the order they were made or imported in.
+    const Packing p = in_id_order(given);
     switch (f) {
     case Format::h5:
-        write_packing(path, p);
-        return;
+        break;
     case Format::lammps_data:
         write_lammps_data(path, p);
         return;

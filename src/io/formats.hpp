@@ -4,6 +4,7 @@
 // geometry/, contact/ for contacts rebuilt from overlaps, and analysis/ for the per-sphere fields
 // of .vtu and pictures.
 #include "geometry/packing.hpp"
+#include "geometry/renumber.hpp"
 #include "io/packing_file.hpp"
 
 #include <optional>
@@ -56,7 +57,14 @@ Imported read_any(const std::string& path, Format f, const ImportOptions& opt = 
 /// Read with the format chosen from the extension; FileError when it is unknown.
 Imported read_any(const std::string& path, const ImportOptions& opt = {});
 /// Write `p` to `path` in format `f` (vtu: with the fields of sphere_fields(p)).
+/// Write p as format f. HDF5 keeps the spheres in their order with their ids (particles/id);
+/// the exchange formats list them by id (in_id_order), LAMMPS's with the ids as atom ids.
 void write_any(const std::string& path, const Packing& p, Format f);
+/// A copy of p with its spheres sorted by id (the order they were made or imported in).
+Packing in_id_order(const Packing& p);
+/// Importers: the file's atom ids of the spheres in their order, kept as Packing::id unless
+/// they are 1..n (then id stays empty).
+void keep_ids(Packing& p, const std::vector<long>& ids);
 
 /// LAMMPS data file for `atom_style sphere` (columns id type diameter density x y z), units
 /// lj with a = 1: diameter 2R, density 6/pi so that the mass is 8 R^3 (a sphere of diameter

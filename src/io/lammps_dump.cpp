@@ -155,6 +155,7 @@ LammpsDump read_lammps_dump_snapshot(const std::string& path, const ImportOption
     }
     p.v.assign(n, Vec3::Zero());
     p.omega.assign(n, Vec3::Zero());
+    keep_ids(p, out.ids);
     if (opt.kappa) p.material.kappa = *opt.kappa;
     if (opt.mu) p.material.mu = *opt.mu;
     if (opt.nu) p.material.nu = *opt.nu;
@@ -183,9 +184,10 @@ void write_lammps_dump(const std::string& path, const Packing& p) {
       p.size());
     o("0 {}\n0 {}\n0 {}\n", p.cell.L.x(), p.cell.L.y(), p.cell.L.z());
     o("ITEM: ATOMS id type x y z radius vx vy vz\n");
+    const std::vector<std::int64_t> id = sphere_ids(p);
     for (std::size_t i = 0; i < p.size(); ++i) {
         const Vec3 v = i < p.v.size() ? p.v[i] : Vec3::Zero();
-        o("{} 1 {} {} {} {} {} {} {}\n", i + 1, p.r[i].x(), p.r[i].y(), p.r[i].z(), p.R[i], v.x(),
+        o("{} 1 {} {} {} {} {} {} {}\n", id[i], p.r[i].x(), p.r[i].y(), p.r[i].z(), p.R[i], v.x(),
           v.y(), v.z());
     }
     o.close();

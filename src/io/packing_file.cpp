@@ -624,6 +624,8 @@ void write_packing(const std::string& path, const Packing& p) {
         w.vectors(par, "velocity", p.v);
         w.vectors(par, "angular_velocity", p.omega);
         w.dataset(par, "radius", H5T_NATIVE_DOUBLE, p.R.data(), p.R.size(), 0);
+        // Written once the spheres have been renumbered (their order is then not their ids').
+        if (!p.id.empty()) w.dataset(par, "id", H5T_NATIVE_INT64, p.id.data(), p.id.size(), 0);
 
         const hid_t con = w.group("contacts");
         const std::size_t nc = p.contacts.size();
@@ -730,6 +732,10 @@ Packing read_packing(const std::string& path) {
     p.r = rd.vectors("particles/position", n);
     p.v = rd.vectors("particles/velocity", n);
     p.omega = rd.vectors("particles/angular_velocity", n);
+    if (rd.has("particles/id")) { // absent: spheres numbered 1..n in file order
+        hsize_t id_rows = 0;
+        p.id = rd.read<std::int64_t>("particles/id", H5T_NATIVE_INT64, 0, id_rows, n);
+    }
 
     hsize_t nc = 0;
     auto ij = rd.read<int>("contacts/pairs", H5T_NATIVE_INT, 2, nc);

@@ -51,6 +51,19 @@ void validate_packing(const Packing& p, const std::string& path) {
     if (p.omega.size() != n)
         fail(path, "particles/angular_velocity",
              fmt::format("{} angular velocities for {} positions", p.omega.size(), n));
+    if (!p.id.empty()) {
+        if (p.id.size() != n)
+            fail(path, "particles/id", fmt::format("{} ids for {} positions", p.id.size(), n));
+        for (std::size_t i = 0; i < n; ++i)
+            if (p.id[i] < 1)
+                fail(path, "particles/id",
+                     fmt::format("sphere {}: id {} is not positive (ids are 1-based)", i, p.id[i]));
+        std::vector<std::int64_t> sorted = p.id;
+        std::sort(sorted.begin(), sorted.end());
+        const auto twice = std::adjacent_find(sorted.begin(), sorted.end());
+        if (twice != sorted.end())
+            fail(path, "particles/id", fmt::format("id {} is given to two spheres", *twice));
+    }
     double Rmax = 0.0;
     std::size_t imax = 0;
     for (std::size_t i = 0; i < n; ++i) {

@@ -325,6 +325,10 @@ A packing without contacts; call rebuild_contacts() to make every overlapping pa
         .def_property_readonly(
             "n", [](const PyPacking& s) { return s.p.size(); }, "number of spheres")
         .def("__len__", [](const PyPacking& s) { return s.p.size(); })
+        .def_property_readonly(
+            "ids", [](const PyPacking& s) { return to_numpy(sphere_ids(s.p)); },
+            "each sphere's id, shape (n,), 1-based: the order it was made or imported in, kept "
+            "when a run renumbers the spheres for speed (prepare's renumber_interval)")
         .def_property(
             "positions", [](const PyPacking& s) { return vectors_to_numpy(s.p.r); },
             [](PyPacking& s, const DoubleArray& a) {
