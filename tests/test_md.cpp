@@ -4,7 +4,9 @@
 #include "contact/hertz_mindlin.hpp"
 #include "contact/overlaps.hpp"
 #include "contact/stress.hpp"
+#include "fixtures.hpp"
 #include "geometry/lattice.hpp"
+#include "geometry/renumber.hpp"
 #include "io/packing_file.hpp"
 #include "md/engine.hpp"
 #include "md/equilibrium.hpp"
@@ -18,6 +20,7 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <numeric>
 #include <random>
 
 using namespace granpack;
@@ -167,7 +170,7 @@ Packing resume_matches(const protocol::RecipeParams& par, const std::string& tag
     int calls = 0;
     hooks.checkpoint_interval_s = 0.0; // at every check
     hooks.checkpoint = [&](const Packing& q) {
-        if (q.progress.stage == 3 && q.progress.stage_steps >= 20000 && calls++ == 0)
+        if (q.progress.stage == 3 && q.progress.stage_steps >= 10000 && calls++ == 0)
             io::write_packing(ckpt, q);
     };
     Packing p;
@@ -204,6 +207,84 @@ Packing resume_matches(const protocol::RecipeParams& par, const std::string& tag
 TEST(Checkpoint, ResumedRunEndsBitForBitWhereUninterruptedEnds) {
     const protocol::Recipe rec = protocol::load_recipe("D");
     resume_matches(small_d(rec, 5), "paper");
+}
+
+TEST(Checkpoint, ResumedAcrossRenumberingsEndsBitForBit) {
+    // Renumbering every 2300 steps (not a multiple of the 100-step check interval: at the
+    // first check past each multiple); the checkpoint at 10000 steps falls between two (the
+    // default's, 5000, puts it on a renumbering: the test above).
+    const protocol::Recipe rec = protocol::load_recipe("D");
+    protocol::RecipeParams par = small_d(rec, 5);
+    par.renumber_interval = 2300;
+    const Packing p = resume_matches(par, "renumber");
+    EXPECT_TRUE(p.id.empty()) << "equilibrate should leave the spheres in id order";
+    // The checkpoints inside equilibrate hold the engine's order and the ids; with
+    // renumber_interval = 0 the spheres keep their order throughout.
+    for (int every : {2300, 0}) {
+        par.renumber_interval = every;
+        protocol::Hooks hooks;
+        hooks.checkpoint_interval_s = 0.0;
+        int renumbered = 0, checkpoints = 0;
+        hooks.checkpoint = [&](const Packing& q) {
+            if (q.progress.stage != 3 || q.progress.stage_steps == 0) return;
+            ++checkpoints;
+            renumbered += !q.id.empty() && !std::is_sorted(q.id.begin(), q.id.end());
+        };
+        Packing r;
+        protocol::run_recipe(rec, par, r, hooks);
+        EXPECT_GT(checkpoints, 0);
+        if (every > 0)
+            EXPECT_EQ(renumbered, checkpoints) << "every = " << every;
+        else
+            EXPECT_EQ(renumbered, 0);
+    }
+}
+
+TEST(Renumber, ARenumberedPackingFeelsAndMovesAsTheOriginal) {
+    // A frictional packing with tangential histories, in motion, and its copy with the spheres
+    // shuffled: the forces on each sphere (by id) agree to round-off (sums in another order),
+    // and so do the positions after 200 steps of the dynamics.
+    Packing p = test::compressed_fcc(3, 1e-4);
+    p.material.mu = 0.3;
+    std::mt19937_64 rng(9);
+    std::normal_distribution<double> g(0.0, 1e-3);
+    p.v.assign(p.size(), Vec3::Zero());
+    p.omega.assign(p.size(), Vec3::Zero());
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        p.v[i] = Vec3(g(rng), g(rng), g(rng));
+        p.omega[i] = Vec3(g(rng), g(rng), g(rng));
+    }
+    md::Options o;
+    o.stress_control = false;
+    {
+        md::Engine warm(p, o);
+        warm.run(100); // tangential histories build up
+        warm.sync_contacts();
+    }
+    ASSERT_FALSE(p.contacts.empty());
+    double Tmax = 0.0;
+    for (const auto& c : p.contacts)
+        Tmax = std::max(Tmax, c.T.norm());
+    ASSERT_GT(Tmax, 0.0);
+    Packing q = p;
+    std::vector<int> order(p.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::shuffle(order.begin(), order.end(), rng);
+    renumber(q, order);
+    md::Engine ep(p, o), eq(q, o);
+    ep.step();
+    eq.step();
+    double Fscale = 0.0;
+    for (const Vec3& f : ep.force())
+        Fscale = std::max(Fscale, f.norm());
+    for (std::size_t k = 0; k < q.size(); ++k)
+        EXPECT_LT((eq.force()[k] - ep.force()[order[k]]).norm(), 1e-12 * Fscale) << "sphere " << k;
+    ep.run(200);
+    eq.run(200);
+    for (std::size_t k = 0; k < q.size(); ++k) {
+        EXPECT_LT(q.cell.branch(p.r[order[k]], q.r[k]).norm(), 1e-9) << "sphere " << k;
+        EXPECT_LT((q.omega[k] - p.omega[order[k]]).norm(), 1e-7) << "sphere " << k;
+    }
 }
 
 TEST(FrictionlessHistories, WrittenWhenReadAreTheLastStepsGeometry) {

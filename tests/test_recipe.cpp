@@ -361,6 +361,7 @@ TEST(Provenance, ReadsFormat1AndRemakesItBitForBit) {
     c.update({{"n", 32}, {"seed", 2}}, "test");
     EXPECT_FALSE(protocol::same_parameters(old, c));
     c.cell_mass_factor = 1.0;
+    c.renumber_interval = 0; // made before the runs renumbered their spheres
     std::vector<std::string> kinds;
     for (const auto& r : old.provenance.stages)
         kinds.push_back(r.kind);
@@ -375,7 +376,7 @@ TEST(Provenance, ReadsFormat1AndRemakesItBitForBit) {
 
     const protocol::Recipe ra = protocol::load_recipe("A");
     protocol::RecipeParams a = ra.params();
-    a.update({{"n", 32}, {"seed", 2}, {"cell_mass_factor", 1.0}}, "test");
+    a.update({{"n", 32}, {"seed", 2}, {"cell_mass_factor", 1.0}, {"renumber_interval", 0}}, "test");
     Packing p;
     protocol::run_recipe(ra, a, p, {});
     p.progress = {};

@@ -6,6 +6,7 @@
 #include "cli/summary.hpp"
 #include "edmd/stages.hpp"
 #include "geometry/lattice.hpp"
+#include "geometry/renumber.hpp"
 #include "io/formats.hpp"
 #include "io/packing_file.hpp"
 #include "md/engine.hpp"
@@ -68,6 +69,7 @@ struct BenchArgs {
     long steps = 20000;
     int threads = 1;
     double skin = 0.1;
+    long renumber_interval = protocol::RecipeParams{}.renumber_interval;
     double phi = 0.45;
     long collisions = 2000000;
     std::uint64_t seed = 1;
@@ -435,18 +437,40 @@ int run_bench_iso_compress() {
     mo.dt = 2.5e-4;
     mo.skin = a.skin;
     mo.threads = a.threads;
-    md::Engine engine(p, mo);
-    engine.run(a.warm);
-    const int builds0 = engine.neighbours().builds();
+    // As equilibrate runs (parameters.def, renumber_interval) and LAMMPS sorts its atoms
+    // (atom_modify sort, every 1000 steps by default): the spheres renumbered in bins of the
+    // cell every renumber_interval steps, the engine made anew; that work is timed too.
+    std::optional<md::Engine> engine;
+    engine.emplace(p, mo);
+    long done = 0, renumbered = -1;
+    int builds = 0;
+    auto run = [&](long steps) {
+        const long every = a.renumber_interval;
+        while (steps > 0) {
+            if (every > 0 && done % every == 0 && done != renumbered) {
+                engine->sync_contacts();
+                builds += engine->neighbours().builds();
+                renumber(p, spatial_order(p));
+                engine.emplace(p, mo);
+                renumbered = done;
+            }
+            const long chunk = every > 0 ? std::min(steps, every - done % every) : steps;
+            engine->run(chunk);
+            steps -= chunk;
+            done += chunk;
+        }
+    };
+    run(a.warm);
+    const int builds0 = builds + engine->neighbours().builds();
     const auto t0 = std::chrono::steady_clock::now();
-    engine.run(a.steps);
+    run(a.steps);
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    engine.sync_contacts();
+    engine->sync_contacts();
     fmt::print("n: {}\nthreads: {}\nphi: {:.4f}\npressure: {:.4f}\ncontacts: {}\n", a.n, a.threads,
-               p.phi(), engine.last_stress().pressure(), p.contacts.size());
+               p.phi(), engine->last_stress().pressure(), p.contacts.size());
     fmt::print("neighbour builds in timed phase: {}\nwall: {:.3f} s\n",
-               engine.neighbours().builds() - builds0, wall);
+               builds + engine->neighbours().builds() - builds0, wall);
     fmt::print("atom-steps/s: {:.4g}\n", static_cast<double>(a.n) * a.steps / wall);
     return 0;
 }
@@ -589,6 +613,12 @@ void add_bench(CLI::App& app) {
     bench_cmd->add_option("--steps", a.steps, "timed steps")->capture_default_str();
     bench_cmd->add_option("--threads", a.threads, "OpenMP threads")->capture_default_str();
     bench_cmd->add_option("--skin", a.skin, "Verlet skin")->capture_default_str();
+    bench_cmd
+        ->add_option("--renumber-interval", a.renumber_interval,
+                     "iso-compress: steps between renumberings of the spheres (0: never), as "
+                     "prepare's renumber_interval")
+        ->capture_default_str()
+        ->check(CLI::NonNegativeNumber);
 }
 
 int run_selected(CLI::App& app) {

@@ -2,6 +2,7 @@
 
 #include "md/health.hpp"
 
+#include "geometry/renumber.hpp"
 #include "md/engine.hpp"
 #include "protocol/builtin_recipes.hpp"
 #include "protocol/stage.hpp"
@@ -13,6 +14,7 @@
 #include <deque>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -234,18 +236,35 @@ void require_dissipation(const RecipeParams& q, const std::string& stage) {
 
 RecipeResult equilibrate(const RecipeParams& params, Packing& p, const Hooks& hooks) {
     require_dissipation(params, "equilibrate");
-    md::Engine engine(p, md_options(params, true));
-    const double dt = engine.dt();
+    // Renumbering the spheres (a function of the state alone) at fixed stage steps, the engine
+    // made anew after it as a resumed run makes it: a run resumed from a checkpoint (which
+    // holds the spheres in the engine's order, with their ids) repeats the uninterrupted one.
+    // The packing leaves in id order.
+    const int interval = std::max(1, params.check_interval);
+    auto renumber_due = [&](std::uint64_t s) {
+        const auto every = static_cast<std::uint64_t>(params.renumber_interval);
+        const auto block = static_cast<std::uint64_t>(interval);
+        return every > 0 && (s == 0 || (s >= block && s / every != (s - block) / every));
+    };
+    if (renumber_due(p.progress.stage_steps)) renumber(p, spatial_order(p));
+    std::optional<md::Engine> engine;
+    engine.emplace(p, md_options(params, true));
+    double max_rate = 0.0;
+    const double dt = engine->dt();
     const auto t0 = Clock::now();
     auto last_checkpoint = t0;
     const std::uint64_t steps_at_start = p.steps;
     EtaEstimator eta;
     RecipeResult res;
     const auto probe_steps = static_cast<std::int64_t>(std::ceil(params.probe_time / dt));
-    const int interval = std::max(1, params.check_interval);
     const md::HealthMonitor health(p, "equilibrate", knobs(params));
-    for (;;) {
-        health.run(engine, p, interval);
+    for (bool first = true;; first = false) {
+        if (!first && renumber_due(p.progress.stage_steps)) { // contacts synchronised by run()
+            max_rate = std::max(max_rate, engine->max_strain_rate());
+            renumber(p, spatial_order(p));
+            engine.emplace(p, md_options(params, true));
+        }
+        health.run(*engine, p, interval);
         p.progress.stage_steps += interval;
         res.report = md::check_equilibrium(p, params.thresholds());
         const bool met = res.report.all_met();
@@ -310,7 +329,8 @@ RecipeResult equilibrate(const RecipeParams& params, Packing& p, const Hooks& ho
     }
     res.wall_s = seconds_since(t0);
     res.md_steps = p.steps - steps_at_start;
-    res.max_strain_rate = engine.max_strain_rate();
+    res.max_strain_rate = std::max(max_rate, engine->max_strain_rate());
+    renumber_by_id(p); // the spheres leave in the order they came in
     return res;
 }
 
