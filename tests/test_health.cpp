@@ -3,6 +3,7 @@
 #include "edmd/stages.hpp"
 #include "fixtures.hpp"
 #include "geometry/lattice.hpp"
+#include "geometry/renumber.hpp"
 #include "geometry/state_check.hpp"
 #include "md/engine.hpp"
 #include "md/equilibrium.hpp"
@@ -110,6 +111,20 @@ TEST(Health, InterpenetratingSpheresStop) {
     EXPECT_NE(msg.find("raise kappa"), std::string::npos) << msg;
     const Packing fine = test::compressed_fcc(2, 0.2); // 0.4 R: allowed
     EXPECT_EQ(blow_up_message([&] { m.check(fine); }), "");
+    // Renumbered (as inside equilibrate), the message names the spheres' ids too.
+    Packing renumbered = deep;
+    std::vector<int> reversed(deep.size());
+    for (std::size_t k = 0; k < reversed.size(); ++k)
+        reversed[k] = static_cast<int>(reversed.size() - 1 - k);
+    renumber(renumbered, reversed);
+    const std::string named = blow_up_message([&] { m.check(renumbered); });
+    EXPECT_NE(named.find("(ids "), std::string::npos) << named;
+    Packing bad = renumbered;
+    bad.v[3].x() = std::nan("");
+    const std::string which = blow_up_message([&] { m.check(bad); });
+    EXPECT_NE(which.find("velocity of sphere 3 (id " + std::to_string(bad.id[3]) + ")"),
+              std::string::npos)
+        << which;
 }
 
 TEST(Health, CollapsingCellAndRunawayKineticEnergyStop) {

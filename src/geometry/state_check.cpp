@@ -34,12 +34,13 @@ std::string first_non_finite(const Packing& p) {
         if (!std::isfinite(p.cell.Ldot[a])) return std::string("cell rate Ldot_") + axis[a];
     }
     for (std::size_t i = 0; i < p.size(); ++i) {
-        if (!finite(p.r[i])) return "position of sphere " + std::to_string(i);
-        if (i < p.v.size() && !finite(p.v[i])) return "velocity of sphere " + std::to_string(i);
-        if (i < p.omega.size() && !finite(p.omega[i]))
-            return "angular velocity of sphere " + std::to_string(i);
-        if (i < p.R.size() && !std::isfinite(p.R[i]))
-            return "radius of sphere " + std::to_string(i);
+        // The index, and the id when the spheres have been renumbered (geometry/renumber.hpp).
+        const std::string s =
+            std::to_string(i) + (i < p.id.size() ? " (id " + std::to_string(p.id[i]) + ")" : "");
+        if (!finite(p.r[i])) return "position of sphere " + s;
+        if (i < p.v.size() && !finite(p.v[i])) return "velocity of sphere " + s;
+        if (i < p.omega.size() && !finite(p.omega[i])) return "angular velocity of sphere " + s;
+        if (i < p.R.size() && !std::isfinite(p.R[i])) return "radius of sphere " + s;
     }
     for (std::size_t k = 0; k < p.contacts.size(); ++k) {
         const ContactState& c = p.contacts[k];

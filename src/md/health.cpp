@@ -41,8 +41,12 @@ void HealthMonitor::check(const Packing& p) const {
     }
     if (wc && worst > limits_.max_deflection)
         fail(p,
-             fmt::format("spheres {} and {} overlap by {:.3g} of the smaller radius (limit {})",
-                         wc->i, wc->j, worst, limits_.max_deflection),
+             fmt::format("spheres {} and {}{} overlap by {:.3g} of the smaller radius (limit {})",
+                         wc->i, wc->j,
+                         p.id.size() != p.size()
+                             ? std::string()
+                             : fmt::format(" (ids {} and {})", p.id[wc->i], p.id[wc->j]),
+                         worst, limits_.max_deflection),
              "The Hertz law holds for small deflections only: the stiffness number kappa is "
              "too small for this pressure (kappa ~ 1 / typical deflection), or the time step "
              "too large; raise kappa (lower P_kPa) or lower dt_factor");
