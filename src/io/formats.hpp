@@ -56,9 +56,9 @@ struct Imported {
 Imported read_any(const std::string& path, Format f, const ImportOptions& opt = {});
 /// Read with the format chosen from the extension; FileError when it is unknown.
 Imported read_any(const std::string& path, const ImportOptions& opt = {});
-/// Write `p` to `path` in format `f` (vtu: with the fields of sphere_fields(p)).
-/// Write p as format f. HDF5 keeps the spheres in their order with their ids (particles/id);
-/// the exchange formats list them by id (in_id_order), LAMMPS's with the ids as atom ids.
+/// Write `p` to `path` in format `f`. HDF5 keeps the spheres in their order with their ids
+/// (particles/id); the exchange formats list them by id (in_id_order; vtu with the fields of
+/// sphere_fields of that copy), LAMMPS's with the ids as atom ids.
 void write_any(const std::string& path, const Packing& p, Format f);
 /// A copy of p with its spheres sorted by id (the order they were made or imported in).
 Packing in_id_order(const Packing& p);
