@@ -236,6 +236,16 @@ TEST(Formats, ExportsListSpheresByIdAndLammpsKeepsTheIds) {
             rows += line.rfind("1000 ", 0) == 0;
         EXPECT_GT(rows, 0) << "no atom line starts with the first id";
     }
+    // A dump numbered from 0 (no positive ids to keep) reads in its id order, ids dropped.
+    const std::string zero = tmp("ids_from_zero.dump");
+    std::ofstream(zero)
+        << "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS pp pp pp\n"
+           "0 4\n0 4\n0 4\nITEM: ATOMS id type x y z radius\n"
+           "1 1 3 1 1 0.5\n0 1 1 1 1 0.5\n";
+    const Packing z = io::read_any(zero).packing;
+    EXPECT_TRUE(z.id.empty());
+    ASSERT_EQ(z.size(), 2u);
+    EXPECT_LT(z.r[0].x(), z.r[1].x()) << "id 0 first";
 }
 
 TEST(Formats, DumpRoundTripIsExactToAFewUlps) {

@@ -240,6 +240,26 @@ TEST(Checkpoint, ResumedAcrossRenumberingsEndsBitForBit) {
     }
 }
 
+TEST(Renumber, AFailedEquilibrateLeavesTheSpheresInIdOrder) {
+    // Renumbering at every check, and too little time to reach equilibrium: equilibrate throws
+    // after many renumberings, and the packing it leaves has its spheres back in id order.
+    const protocol::Recipe rec = protocol::load_recipe("D");
+    protocol::RecipeParams par = small_d(rec, 5);
+    par.renumber_interval = 100;
+    par.max_time = 10.0;
+    Packing p;
+    bool renumbered = false;
+    protocol::Hooks hooks;
+    hooks.checkpoint_interval_s = 0.0;
+    hooks.checkpoint = [&](const Packing& q) {
+        renumbered = renumbered || (!q.id.empty() && !std::is_sorted(q.id.begin(), q.id.end()));
+    };
+    EXPECT_THROW(protocol::run_recipe(rec, par, p, hooks), std::runtime_error);
+    EXPECT_TRUE(renumbered) << "the run should have renumbered before it failed";
+    EXPECT_TRUE(p.id.empty()) << "the spheres should be back in id order";
+    EXPECT_EQ(p.progress.stage, 3) << "the failure should be equilibrate's";
+}
+
 TEST(Renumber, ARenumberedPackingFeelsAndMovesAsTheOriginal) {
     // A frictional packing with tangential histories, in motion, and its copy with the spheres
     // shuffled: the forces on each sphere (by id) agree to round-off (sums in another order),

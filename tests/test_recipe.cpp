@@ -76,7 +76,9 @@ TEST(Recipe, ErrorsNameLineAndField) {
 }
 
 // The parameter table: every rule of the brief's ranges holds, and the JSON of the shipped
-// recipes is what checkpoints of earlier versions hold (the same keys and values).
+// recipes is what checkpoints of earlier versions hold (the same keys and values), plus
+// renumber_interval: renumbering changes the bits, so files made before it (without the key)
+// are not taken as made with today's defaults.
 TEST(Parameters, JsonKeysAreTheCheckpointOnes) {
     const nlohmann::json j = protocol::load_recipe("Z").params().to_json();
     std::vector<std::string> keys;
@@ -94,6 +96,7 @@ TEST(Parameters, JsonKeysAreTheCheckpointOnes) {
                                                "n",
                                                "nu",
                                                "probe_time",
+                                               "renumber_interval",
                                                "seed",
                                                "skin",
                                                "state",
@@ -361,7 +364,11 @@ TEST(Provenance, ReadsFormat1AndRemakesItBitForBit) {
     c.update({{"n", 32}, {"seed", 2}}, "test");
     EXPECT_FALSE(protocol::same_parameters(old, c));
     c.cell_mass_factor = 1.0;
-    c.renumber_interval = 0; // made before the runs renumbered their spheres
+    // Made before the runs renumbered their spheres: its parameters lack renumber_interval,
+    // which today's are stored with, so it is not taken as made with today's defaults.
+    EXPECT_FALSE(protocol::to_json(old.provenance.parameters).contains("renumber_interval"));
+    EXPECT_TRUE(c.to_json().contains("renumber_interval"));
+    c.renumber_interval = 0;
     std::vector<std::string> kinds;
     for (const auto& r : old.provenance.stages)
         kinds.push_back(r.kind);

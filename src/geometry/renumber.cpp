@@ -12,8 +12,10 @@ std::vector<int> spatial_order(const Packing& p) {
     const int n = static_cast<int>(p.size());
     const double d = 2.0 * p.max_radius();
     int m[3];
-    for (int a = 0; a < 3; ++a) // at most 2^20 bins a side: far above any packing
-        m[a] = std::clamp(static_cast<int>(p.cell.L[a] / d), 1, 1 << 20);
+    for (int a = 0; a < 3; ++a) { // at most 2^20 bins a side: far above any packing
+        const double bins = d > 0.0 ? p.cell.L[a] / d : 1.0;
+        m[a] = static_cast<int>(std::clamp(std::isfinite(bins) ? bins : 1.0, 1.0, 1048576.0));
+    }
     std::vector<std::uint64_t> key(n);
     for (int i = 0; i < n; ++i) {
         std::uint64_t k = 0;
@@ -50,6 +52,10 @@ void renumber(Packing& p, const std::vector<int>& order) {
             throw std::invalid_argument("renumber: the order is not a permutation of 0..n-1");
         inv[o] = static_cast<int>(k);
     }
+    for (const ContactState& c : p.contacts) // before anything changes
+        if (c.i < 0 || c.j < 0 || static_cast<std::size_t>(c.i) >= n ||
+            static_cast<std::size_t>(c.j) >= n)
+            throw std::invalid_argument("renumber: a contact names a sphere out of range");
     std::vector<std::int64_t> id = sphere_ids(p);
     auto permute = [&](auto& a) {
         if (a.size() != n) return; // checked by whoever reads or writes the packing
@@ -64,9 +70,6 @@ void renumber(Packing& p, const std::vector<int>& order) {
     permute(id);
     p.id = std::move(id);
     for (ContactState& c : p.contacts) {
-        if (c.i < 0 || c.j < 0 || static_cast<std::size_t>(c.i) >= n ||
-            static_cast<std::size_t>(c.j) >= n)
-            throw std::invalid_argument("renumber: a contact names a sphere out of range");
         c.i = inv[c.i];
         c.j = inv[c.j];
         if (c.i > c.j) { // stored with i < j: the force of the new i on the new j, its normal

@@ -36,7 +36,8 @@ std::string first_non_finite(const Packing& p) {
     for (std::size_t i = 0; i < p.size(); ++i) {
         // The index, and the id when the spheres have been renumbered (geometry/renumber.hpp).
         const std::string s =
-            std::to_string(i) + (i < p.id.size() ? " (id " + std::to_string(p.id[i]) + ")" : "");
+            std::to_string(i) +
+            (p.id.size() == p.size() ? " (id " + std::to_string(p.id[i]) + ")" : "");
         if (!finite(p.r[i])) return "position of sphere " + s;
         if (i < p.v.size() && !finite(p.v[i])) return "velocity of sphere " + s;
         if (i < p.omega.size() && !finite(p.omega[i])) return "angular velocity of sphere " + s;

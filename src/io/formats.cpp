@@ -356,10 +356,6 @@ Imported read_lammps_data(const std::string& path, const ImportOptions& opt) {
     for (std::size_t k = 1; k < order.size(); ++k)
         if (ids[order[k]] == ids[order[k - 1]])
             rd.fail("atom id " + std::to_string(ids[order[k]]) + " appears twice in Atoms");
-    std::vector<long> sorted_ids;
-    for (std::size_t k : order)
-        sorted_ids.push_back(ids[k]);
-    keep_ids(p, sorted_ids);
     for (std::size_t k : order) {
         Vec3 r;
         for (int a = 0; a < 3; ++a)
@@ -370,6 +366,10 @@ Imported read_lammps_data(const std::string& path, const ImportOptions& opt) {
         p.v.push_back(it == vel.end() ? Vec3::Zero() : it->second.first);
         p.omega.push_back(it == vel.end() ? Vec3::Zero() : it->second.second);
     }
+    std::vector<long> sorted_ids;
+    for (std::size_t k : order)
+        sorted_ids.push_back(ids[k]);
+    keep_ids(p, sorted_ids);
     apply_material(p, kv, opt, rd);
     finish_import(p, path, "LAMMPS data file");
     return Imported{std::move(p), false, Format::lammps_data};
@@ -653,11 +653,10 @@ Imported read_any(const std::string& path, const ImportOptions& opt) {
 
 void keep_ids(Packing& p, const std::vector<long>& ids) {
     p.id.clear();
-    for (std::size_t k = 0; k < ids.size(); ++k)
-        if (ids[k] != static_cast<long>(k) + 1) { // not 1..n in order: kept
-            p.id.assign(ids.begin(), ids.end());
-            return;
-        }
+    // Packing ids are positive; a file numbered from 0 (or below) keeps only its order.
+    if (std::any_of(ids.begin(), ids.end(), [](long x) { return x < 1; })) return;
+    p.id.assign(ids.begin(), ids.end());
+    renumber_by_id(p); // already in id order: drops ids that are 1..n
 }
 
 Packing in_id_order(const Packing& p) {

@@ -624,7 +624,8 @@ void write_packing(const std::string& path, const Packing& p) {
         w.vectors(par, "velocity", p.v);
         w.vectors(par, "angular_velocity", p.omega);
         w.dataset(par, "radius", H5T_NATIVE_DOUBLE, p.R.data(), p.R.size(), 0);
-        // Written once the spheres have been renumbered (their order is then not their ids').
+        // Written when the ids are not 1..n in row order (a checkpoint inside equilibrate, a
+        // packing imported with its own LAMMPS ids).
         if (!p.id.empty()) w.dataset(par, "id", H5T_NATIVE_INT64, p.id.data(), p.id.size(), 0);
 
         const hid_t con = w.group("contacts");

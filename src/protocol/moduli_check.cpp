@@ -7,6 +7,7 @@
 #include "analysis/forces.hpp"
 #include "contact/hertz_mindlin.hpp"
 #include "contact/stress.hpp"
+#include "geometry/renumber.hpp"
 #include "md/engine.hpp"
 #include "md/equilibrium.hpp"
 #include "protocol/recipe.hpp"
@@ -159,7 +160,9 @@ Packing without_rattlers(const Packing& p, const std::vector<char>& rattler) {
     q.v.clear();
     q.omega.clear();
     q.R.clear();
+    q.id.clear();
     q.contacts.clear();
+    const std::vector<std::int64_t> id = sphere_ids(p);
     std::vector<int> index(p.size(), -1);
     for (std::size_t i = 0; i < p.size(); ++i) {
         if (rattler[i]) continue;
@@ -168,6 +171,7 @@ Packing without_rattlers(const Packing& p, const std::vector<char>& rattler) {
         q.v.push_back(p.v[i]);
         q.omega.push_back(p.omega[i]);
         q.R.push_back(p.R[i]);
+        q.id.push_back(id[i]);
     }
     for (const auto& c : p.contacts) {
         const int i = index[static_cast<std::size_t>(c.i)],

@@ -234,12 +234,14 @@ void require_dissipation(const RecipeParams& q, const std::string& stage) {
                           "reached; give zeta > 0 (the paper's 0.98) or a finite mu > 0");
 }
 
-RecipeResult equilibrate(const RecipeParams& params, Packing& p, const Hooks& hooks) {
+namespace {
+
+RecipeResult equilibrate_renumbered(const RecipeParams& params, Packing& p, const Hooks& hooks) {
     require_dissipation(params, "equilibrate");
     // Renumbering the spheres (a function of the state alone) at fixed stage steps, the engine
     // made anew after it as a resumed run makes it: a run resumed from a checkpoint (which
     // holds the spheres in the engine's order, with their ids) repeats the uninterrupted one.
-    // The packing leaves in id order.
+    // equilibrate() puts the spheres back in id order.
     const int interval = std::max(1, params.check_interval);
     auto renumber_due = [&](std::uint64_t s) {
         const auto every = static_cast<std::uint64_t>(params.renumber_interval);
@@ -330,8 +332,22 @@ RecipeResult equilibrate(const RecipeParams& params, Packing& p, const Hooks& ho
     res.wall_s = seconds_since(t0);
     res.md_steps = p.steps - steps_at_start;
     res.max_strain_rate = std::max(max_rate, engine->max_strain_rate());
-    renumber_by_id(p); // the spheres leave in the order they came in
     return res;
+}
+
+} // namespace
+
+RecipeResult equilibrate(const RecipeParams& params, Packing& p, const Hooks& hooks) {
+    // The spheres leave in id order, the run ended or failed (a checkpoint taken inside keeps
+    // the engine's order; a resume reads it from its file).
+    try {
+        RecipeResult r = equilibrate_renumbered(params, p, hooks);
+        renumber_by_id(p);
+        return r;
+    } catch (...) {
+        renumber_by_id(p);
+        throw;
+    }
 }
 
 RecipeResult run_recipe(const Recipe& recipe, const RecipeParams& params, Packing& p,
