@@ -2,6 +2,7 @@
 // packing reaches every pressure, moves Phi the right way, follows the Hertz scaling at a
 // nearly fixed network, stores a series that reads back unchanged, resumes from a checkpoint
 // between steps to the same bits, and refuses a bad path naming file, line and field.
+#include "geometry/renumber.hpp"
 #include "io/packing_file.hpp"
 #include "protocol/recipe.hpp"
 #include "protocol/stage.hpp"
@@ -10,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -250,6 +252,23 @@ TEST(PressurePath, ResumedFromAStepBoundaryEndsBitForBit) {
     EXPECT_TRUE(p.provenance.series == q.provenance.series);
     EXPECT_TRUE(file_bytes(a) == file_bytes(b)) << "the resumed run ends in another file";
     std::filesystem::remove_all(dir);
+}
+
+TEST(PressurePath, ASourceInTheEnginesOrderRunsAsInIdOrder) {
+    // A source as a checkpoint inside equilibrate holds it (spheres renumbered, with ids): the
+    // stage starts from it in id order, so the run, its lost and gained contacts included, is
+    // the one from the source in id order, bit for bit.
+    const protocol::Recipe rec = protocol::parse_recipe(path_recipe("[10, 30]"), "pathtest.toml");
+    Packing in_order = small_A();
+    Packing shuffled = small_A();
+    renumber(shuffled, spatial_order(shuffled));
+    ASSERT_FALSE(std::is_sorted(shuffled.id.begin(), shuffled.id.end()));
+    protocol::run_recipe(rec, small(rec), in_order, {});
+    protocol::run_recipe(rec, small(rec), shuffled, {});
+    EXPECT_TRUE(shuffled.id.empty());
+    EXPECT_EQ(shuffled.steps, in_order.steps);
+    EXPECT_TRUE(shuffled.r == in_order.r);
+    EXPECT_TRUE(shuffled.provenance.series == in_order.provenance.series);
 }
 
 TEST(PressurePath, BadPathIsRefusedNamingFileLineAndField) {

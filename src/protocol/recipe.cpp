@@ -248,10 +248,14 @@ RecipeResult equilibrate_renumbered(const RecipeParams& params, Packing& p, cons
         const auto block = static_cast<std::uint64_t>(interval);
         return every > 0 && (s == 0 || (s >= block && s / every != (s - block) / every));
     };
-    if (renumber_due(p.progress.stage_steps)) renumber(p, spatial_order(p));
     std::optional<md::Engine> engine;
-    engine.emplace(p, md_options(params, true));
     double max_rate = 0.0;
+    auto make_engine = [&] { // the packing holds the whole state (contacts synchronised)
+        if (engine) max_rate = std::max(max_rate, engine->max_strain_rate());
+        if (renumber_due(p.progress.stage_steps)) renumber(p, spatial_order(p));
+        engine.emplace(p, md_options(params, true));
+    };
+    make_engine();
     const double dt = engine->dt();
     const auto t0 = Clock::now();
     auto last_checkpoint = t0;
@@ -260,12 +264,7 @@ RecipeResult equilibrate_renumbered(const RecipeParams& params, Packing& p, cons
     RecipeResult res;
     const auto probe_steps = static_cast<std::int64_t>(std::ceil(params.probe_time / dt));
     const md::HealthMonitor health(p, "equilibrate", knobs(params));
-    for (bool first = true;; first = false) {
-        if (!first && renumber_due(p.progress.stage_steps)) { // contacts synchronised by run()
-            max_rate = std::max(max_rate, engine->max_strain_rate());
-            renumber(p, spatial_order(p));
-            engine.emplace(p, md_options(params, true));
-        }
+    for (;;) {
         health.run(*engine, p, interval);
         p.progress.stage_steps += interval;
         res.report = md::check_equilibrium(p, params.thresholds());
@@ -328,6 +327,7 @@ RecipeResult equilibrate_renumbered(const RecipeParams& params, Packing& p, cons
             hooks.checkpoint(p);
             last_checkpoint = Clock::now();
         }
+        if (renumber_due(p.progress.stage_steps)) make_engine(); // after the checkpoint
     }
     res.wall_s = seconds_since(t0);
     res.md_steps = p.steps - steps_at_start;
@@ -366,6 +366,9 @@ RecipeResult run_recipe(const Recipe& recipe, const RecipeParams& params, Packin
         for (const auto& [key, value] : s.fields.items())
             if (!kind.find(key)) overrides[key] = value;
         q.update(overrides, recipe.origin + ":" + std::to_string(s.line));
+        // A stage starts with the spheres in id order (a source taken from a checkpoint inside
+        // equilibrate holds the engine's order); not when resuming inside a stage.
+        if (p.progress.stage_steps == 0) renumber_by_id(p);
         const StageContext ctx{kind, s, recipe, params, q, hooks, res, equilibrated};
         StageRecord record{recipe.name, p.progress.stage, s.kind, kind.apply(ctx, p)};
         if (hooks.note) hooks.note(to_text(record));

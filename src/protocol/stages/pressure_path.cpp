@@ -2,7 +2,6 @@
 // step by step along a list, each change made gradually at the strain-rate cap I_max as the QS
 // states are made, and the packing equilibrated and analysed at every step.
 #include "analysis/report.hpp"
-#include "geometry/renumber.hpp"
 #include "md/equilibrium.hpp"
 #include "protocol/recipe.hpp"
 #include "protocol/stage.hpp"
@@ -137,7 +136,6 @@ std::vector<NamedValue> apply(const StageContext& c, Packing& p) {
         RecipeParams q = c.params;
         q.update({{"P_kPa", path[k]}},
                  c.recipe.origin + ":" + std::to_string(c.spec.line) + ": field 'pressures'");
-        renumber_by_id(p); // contacts compared by index below (equilibrate returns id order)
         const Pairs before = contact_pairs(p);
         set_material(p, q);
         std::ostringstream label;
