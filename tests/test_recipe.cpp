@@ -166,6 +166,26 @@ TEST(Parameters, PressureResetsKappaUnlessGiven) {
     EXPECT_EQ(p.kappa_value(), 7000.0);
 }
 
+TEST(Parameters, RenumberIntervalIsANonNegativeInteger) {
+    auto error = [](nlohmann::json j) {
+        protocol::RecipeParams p;
+        try {
+            p.update(j, "here");
+        } catch (const protocol::RecipeError& e) {
+            return std::string(e.what());
+        }
+        return std::string();
+    };
+    for (const nlohmann::json& bad :
+         {nlohmann::json(-1), nlohmann::json(2.5), nlohmann::json("x")}) {
+        const std::string e = error({{"renumber_interval", bad}});
+        EXPECT_NE(e.find("renumber_interval"), std::string::npos) << bad << ": " << e;
+    }
+    protocol::RecipeParams p;
+    p.update({{"renumber_interval", 0}}, "here");
+    EXPECT_EQ(p.renumber_interval, 0);
+}
+
 TEST(Parameters, EveryParameterHasAFlagOrIsTheState) {
     for (const auto& d : protocol::parameter_table()) {
         EXPECT_FALSE(d.doc.empty()) << d.name;
