@@ -523,27 +523,6 @@ TEST(Integrate, VectorDriftAndKickAreTheScalarLoopsBitForBit) {
             ASSERT_EQ(wk3[i], wk1[i]) << "n " << n << " sphere " << i;
             ASSERT_EQ(vmid3[i], (0.5 * (v1[i] + vk1[i])).eval()) << "n " << n << " sphere " << i;
         }
-        // Picked spheres only (the threads' early and late kicks): the others are left as they
-        // are, and the two picks together are the whole kick.
-        std::vector<char> pick(n);
-        for (int i = 0; i < n; ++i)
-            pick[i] = static_cast<char>((i * 7) % 5 < 2);
-        std::vector<Vec3> vk4 = v1, wk4 = w, vmid4(n, Vec3::Constant(-7.0));
-        md::integrate_detail::kick_store_avx512(flat(vk4), flat(wk4), flat(F), flat(Q), dtm.data(),
-                                                dtI.data(), n, flat(vmid4), pick.data(), 0);
-        for (int i = 0; i < n; ++i)
-            if (pick[i] != 0) {
-                ASSERT_EQ(vk4[i], v1[i]) << "n " << n << " unpicked sphere " << i;
-                ASSERT_EQ(wk4[i], w[i]) << "n " << n << " unpicked sphere " << i;
-                ASSERT_EQ(vmid4[i], Vec3::Constant(-7.0)) << "n " << n << " unpicked sphere " << i;
-            }
-        md::integrate_detail::kick_store_avx512(flat(vk4), flat(wk4), flat(F), flat(Q), dtm.data(),
-                                                dtI.data(), n, flat(vmid4), pick.data(), 1);
-        for (int i = 0; i < n; ++i) {
-            ASSERT_EQ(vk4[i], vk1[i]) << "n " << n << " picked sphere " << i;
-            ASSERT_EQ(wk4[i], wk1[i]) << "n " << n << " picked sphere " << i;
-            ASSERT_EQ(vmid4[i], vmid3[i]) << "n " << n << " picked sphere " << i;
-        }
         double s9[9] = {0.1, 0.4, 0.7, 0.2, 0.5, 0.8, 0.3, 0.6, 0.9};
         for (const auto& [i0, i1] :
              {std::pair{0, std::min(c + 1, n)}, std::pair{std::min(c + 1, n), n}})

@@ -1,9 +1,10 @@
 // Determinism of the force loop with threads: the same bits for 1, 2 and 3 threads (different
-// partitions of the rows, direct and deferred halves of the pair forces instead of the one-thread
-// scatter), on a frictional gas compressed under stress control until it jams, with neighbour
-// rebuilds, with equal and unequal radii (the lane kernel's inputs differ: m_eff and sqrt(R*)
-// per pair), with the lattice's numbering and a shuffled one, with frozen spheres and external
-// forces (treatment II's modes), and without friction (spins and torques left out).
+// partitions of the rows; the pairs across two threads' spheres evaluated by both, each adding its
+// own half, the second from its copy of the contact history), on a frictional gas compressed under
+// stress control until it jams, with neighbour rebuilds, with equal and unequal radii (the lane
+// kernel's inputs differ: m_eff and sqrt(R*) per pair), with the lattice's numbering and a shuffled
+// one, with frozen spheres and external forces (treatment II's modes), and without friction (spins
+// and torques left out).
 #include "geometry/lattice.hpp"
 #include "md/engine.hpp"
 
@@ -20,7 +21,7 @@ namespace {
 
 /// The lattice's numbering follows space, so a thread's rows touch few spheres of another
 /// thread; shuffled, as after a melt, nearly every sphere has pairs in two threads' rows and
-/// the deferred halves (engine.hpp) carry most of the sums.
+/// most pairs are evaluated twice (engine.hpp: imported pairs).
 Packing shuffled(const Packing& q, std::uint64_t seed) {
     const std::size_t n = q.size();
     std::vector<std::size_t> perm(n);

@@ -75,15 +75,6 @@ TEST(Verlet, ListsExactlyThePairsWithinTheSkinRowsSorted) {
         }
         EXPECT_EQ(v.pairs(), count);
         EXPECT_GT(count, 0u);
-        // The transpose: for each j, the list indices of (i, j), ascending.
-        for (int j = 0; j < n; ++j)
-            for (int u = v.in_start[j]; u < v.in_start[j + 1]; ++u) {
-                EXPECT_EQ(v.nbr[v.in_pair[u]], j);
-                if (u > v.in_start[j]) {
-                    EXPECT_LT(v.in_pair[u - 1], v.in_pair[u]);
-                }
-            }
-        EXPECT_EQ(v.in_start[n], static_cast<int>(v.pairs()));
     }
 }
 

@@ -78,6 +78,10 @@ Engine::Engine(Packing& p, const Options& o, Modes modes)
         dt_over_I_[i] = dt_ / p.inertia(i);
     }
     touching_.resize(std::max(1, o.threads));
+    if (o.threads > 1) {
+        touching_b_.resize(o.threads);
+        touching_imp_.resize(o.threads);
+    }
     virial_blocks_.assign((n + kVirialBlock - 1) / kVirialBlock, Eigen::Matrix3d::Zero());
     list_.build(p.cell, p.r, p.R, o.skin);
     list_.seed_history(p.contacts);
@@ -93,6 +97,18 @@ void Engine::freeze(std::size_t i) {
     modes_.frozen.at(i) = 1;
 }
 
+void Engine::Touching::reserve(int pairs) {
+    for (auto* col : {&k, &i, &opened})
+        col->resize(pairs + 8);
+    for (auto* col : {&dx, &dy, &dz})
+        col->resize(pairs + 8);
+    lanes.reserve(kChunk);
+}
+
+Engine::PairSet Engine::list_pairs() {
+    return {list_.nbr.data(), pair_row_.data(), active_.data(), list_.hist.data()};
+}
+
 void Engine::after_build() {
     // Every sphere is where the list was built: no displacement since (rebuild_due).
     std::fill(disp_bound_.begin(), disp_bound_.end(), 0.0);
@@ -101,114 +117,109 @@ void Engine::after_build() {
     for (std::size_t i = 0; i + 1 < list_.start.size(); ++i)
         std::fill(pair_row_.begin() + list_.start[i], pair_row_.begin() + list_.start[i + 1],
                   static_cast<int>(i));
-    if (opt_.threads > 1) {
-        pair_F_.resize(np);
-        pair_Qi_.resize(np);
-        pair_Qj_.resize(np);
-    }
     partition();
-    if (opt_.threads > 1) assign_writers();
+    if (opt_.threads > 1) assign_imports();
     for (std::size_t t = 0; t < touching_.size(); ++t) {
         const int kb = list_.start[bounds_[t]], ke = list_.start[bounds_[t + 1]];
-        auto& b = touching_[t];
-        // + 8: the vector pass stores whole vectors.
-        for (auto* col : {&b.k, &b.i, &b.opened})
-            col->resize(ke - kb + 8);
-        for (auto* col : {&b.dx, &b.dy, &b.dz})
-            col->resize(ke - kb + 8);
-        b.lanes.reserve(kChunk);
+        touching_[t].reserve(ke - kb);
+        if (opt_.threads > 1) {
+            touching_b_[t].reserve(ke - kb);
+            touching_imp_[t].reserve(static_cast<int>(imports_[t].nbr.size()));
+        }
     }
 }
 
 void Engine::partition() {
-    // Equal numbers of listed pairs per thread (the cost is per pair), with the boundaries on
-    // whole virial blocks so that the virial's summation order does not depend on them.
+    // Equal work per thread, with the boundaries on whole virial blocks so that the virial's
+    // summation order does not depend on them. The work of a listed pair is its touching test,
+    // and the contact law if it touched at the last evaluation (active_): in relative units of
+    // the dense benchmark's phase timers (docs/PERFORMANCE.md, session 15), 1 and 9 for a row's
+    // own pair, 1.5 and 9.5 for an imported one (its i is farther in memory; 1 and 8-9 when the
+    // two cores are close, 1.8 and 11 when far). Which pairs a thread
+    // imports depends on the boundaries: they are set once without imports, then again with
+    // each pair that crosses one of those boundaries counted at its j as well.
     const int nt = std::max(1, opt_.threads);
     const int n = static_cast<int>(p_.size());
     bounds_.assign(nt + 1, n);
     bounds_[0] = 0;
-    const double total = static_cast<double>(list_.pairs());
-    int t = 1;
-    for (int i = 0; i < n && t < nt; i += kVirialBlock)
-        if (list_.start[i] >= total * t / nt) bounds_[t++] = i;
+    if (nt == 1) return;
+    std::vector<double> own(n, 0.0), cost(n + 1, 0.0); // cost[i]: the work of spheres [0, i)
+    for (int i = 0; i < n; ++i)
+        for (int k = list_.start[i]; k < list_.start[i + 1]; ++k)
+            own[i] += active_[k] != 0 ? 10.0 : 1.0;
+    auto place = [&](const std::vector<double>& extra) {
+        for (int i = 0; i < n; ++i)
+            cost[i + 1] = cost[i] + own[i] + extra[i];
+        bounds_.assign(nt + 1, n);
+        bounds_[0] = 0;
+        int t = 1;
+        for (int i = 0; i < n && t < nt; i += kVirialBlock)
+            if (cost[i] >= cost[n] * t / nt) bounds_[t++] = i;
+    };
+    std::vector<double> extra(n, 0.0);
+    place(extra);
+    std::vector<int> owner(n);
+    for (int t = 0; t < nt; ++t)
+        std::fill(owner.begin() + bounds_[t], owner.begin() + bounds_[t + 1], t);
+    for (std::size_t k = 0; k < list_.pairs(); ++k)
+        if (owner[pair_row_[k]] != owner[list_.nbr[k]])
+            extra[list_.nbr[k]] += active_[k] != 0 ? 11.0 : 1.5;
+    place(extra);
 }
 
-void Engine::assign_writers() {
+void Engine::assign_imports() {
     const int n = static_cast<int>(p_.size());
     const int nt = std::max(1, opt_.threads);
     std::vector<int> owner(n);
     for (int t = 0; t < nt; ++t)
         std::fill(owner.begin() + bounds_[t], owner.begin() + bounds_[t + 1], t);
-    // The writer of s: the owner of the lowest row with a pair of s (its in-list ascends in i).
-    std::vector<int> writer(n);
-    defer_begin_.resize(n);
-    own_row_deferred_.resize(n);
-    for (int s = 0; s < n; ++s) {
-        const int u0 = list_.in_start[s], u1 = list_.in_start[s + 1];
-        const int w = owner[u0 < u1 ? pair_row_[list_.in_pair[u0]] : s];
-        writer[s] = w;
-        int u = u0;
-        while (u < u1 && owner[pair_row_[list_.in_pair[u]]] == w)
-            ++u;
-        defer_begin_[s] = u;
-        own_row_deferred_[s] = owner[s] != w;
+    imports_.assign(nt, {});
+    foreign_.assign(nt, {});
+    shared_runs_.assign(nt, {});
+    split_.assign(nt, 0);
+    std::vector<char> read_by_other(n, 0); // some other thread reads the sphere
+    std::vector<char> seen(n);
+    for (int t = 0; t < nt; ++t) {
+        // Its imported pairs: rows of lower threads, j its own, in list order.
+        Imports& im = imports_[t];
+        for (int k = 0; k < list_.start[bounds_[t]]; ++k)
+            if (owner[list_.nbr[k]] == t) {
+                im.nbr.push_back(list_.nbr[k]);
+                im.row.push_back(pair_row_[k]);
+                im.active.push_back(active_[k]);
+                im.hist.push_back(list_.hist[k]);
+            }
+        // The spheres it reads of other threads: its rows' j of higher threads, its imported
+        // pairs' i, one per 64 bytes of the arrays (24 a sphere; about one per cache line of
+        // r, v and omega alike).
+        std::fill(seen.begin(), seen.end(), 0);
+        for (int k = list_.start[bounds_[t]]; k < list_.start[bounds_[t + 1]]; ++k)
+            if (owner[list_.nbr[k]] != t) seen[list_.nbr[k]] = 1;
+        for (const int i : im.row)
+            seen[i] = 1;
+        long last_line = -1;
+        for (int j = 0; j < n; ++j) {
+            if (!seen[j]) continue;
+            read_by_other[j] = 1;
+            const long line = static_cast<long>(j) * 24 / 64;
+            if (line != last_line) {
+                foreign_[t].push_back(j);
+                last_line = line;
+            }
+        }
+        // The split of its rows: the middle block boundary (touching_b_ is found first).
+        const int a = bounds_[t], b = bounds_[t + 1];
+        split_[t] = std::min(b, a + (b - a) / 2 / kVirialBlock * kVirialBlock);
     }
-    // Thread t > 0 kicks the spheres no lower thread writes (or reads: the writer is the lowest
-    // thread that lists a sphere) before the barrier after the pair pass, the others after it.
-    late_runs_.assign(nt, {});
-    for (int t = 1; t < nt; ++t)
+    for (int t = 0; t < nt; ++t)
         for (int s = bounds_[t]; s < bounds_[t + 1]; ++s) {
-            if (own_row_deferred_[s] == 0) continue;
+            if (read_by_other[s] == 0) continue;
             int e = s + 1;
-            while (e < bounds_[t + 1] && own_row_deferred_[e] != 0)
+            while (e < bounds_[t + 1] && read_by_other[e] != 0)
                 ++e;
-            late_runs_[t].push_back({s, e});
+            shared_runs_[t].push_back({s, e});
             s = e;
         }
-    // Spheres whose writer is not their owner: the writer sums its halves in a block of its
-    // own at the end of force_ (three cache lines of padding between threads), so that no
-    // thread writes the owner's cache lines during the pair pass; the owner starts from it.
-    constexpr int kPad = 8; // Vec3s between the blocks: three cache lines
-    slot_.resize(n);
-    halo_begin_.assign(nt, 0);
-    halo_end_.assign(nt, 0);
-    int h = n;
-    for (int t = 0; t < nt; ++t) {
-        h += kPad;
-        halo_begin_[t] = h;
-        for (int s = 0; s < n; ++s)
-            if (writer[s] == t) slot_[s] = owner[s] == t ? s : h++;
-        halo_end_[t] = h;
-    }
-    force_.resize(h + kPad);
-    torque_.resize(h + kPad);
-    // The other threads' spheres that each thread's rows reach, ascending, one per 64 bytes of
-    // the arrays (24 a sphere; about one per cache line of r, v and omega alike).
-    foreign_.assign(nt, {});
-    {
-        std::vector<char> seen(n);
-        for (int t = 0; t < nt; ++t) {
-            std::fill(seen.begin(), seen.end(), 0);
-            for (int k = list_.start[bounds_[t]]; k < list_.start[bounds_[t + 1]]; ++k) {
-                const int j = list_.nbr[k];
-                if (owner[j] != t) seen[j] = 1;
-            }
-            long last_line = -1;
-            for (int j = 0; j < n; ++j) {
-                const long line = static_cast<long>(j) * 24 / 64;
-                if (seen[j] && line != last_line) {
-                    foreign_[t].push_back(j);
-                    last_line = line;
-                }
-            }
-        }
-    }
-    const std::size_t np = list_.pairs();
-    defer_.resize(np);
-    for (std::size_t k = 0; k < np; ++k) {
-        const int i = pair_row_[k], j = list_.nbr[k], t = owner[i];
-        defer_[k] = static_cast<unsigned char>((writer[i] != t ? 1 : 0) | (writer[j] != t ? 2 : 0));
-    }
 }
 
 namespace {
@@ -245,17 +256,16 @@ void Engine::make_lazy_histories() {
     }
 }
 
-void Engine::find_touching(int i0, int i1, Touching& buf) {
+void Engine::find_touching(const PairSet& ps, int k0, int k1, Touching& buf) {
     const Vec3 L = p_.cell.L, half = 0.5 * L;
     const Vec3* r = p_.r.data();
     const double* R = p_.R.data();
-    const int* nbr = list_.nbr.data();
-    const int* start = list_.start.data();
+    const int* nbr = ps.nbr;
+    const int* row = ps.row;
     int* bk = buf.k.data();
     int* bi = buf.i.data();
     double *bx = buf.dx.data(), *by = buf.dy.data(), *bz = buf.dz.data();
-    unsigned char* active = active_.data();
-    const bool store = opt_.threads > 1;
+    unsigned char* active = ps.active;
     // Pairs of two frozen spheres move nothing: they are not evaluated, and their histories
     // are kept as they were (their geometry cannot change).
     const char* fz = modes_.frozen.empty() ? nullptr : modes_.frozen.data();
@@ -268,56 +278,46 @@ void Engine::find_touching(int i0, int i1, Touching& buf) {
                                   R,
                                   mono_ ? R[0] + R[0] : 0.0,
                                   nbr,
-                                  pair_row_.data(),
+                                  row,
                                   active,
                                   {L[0], L[1], L[2]},
                                   {half[0], half[1], half[2]},
                                   allow_new};
         int n_opened = 0;
-        buf.count = touching_detail::run_avx512(in, start[i0], start[i1], bk, bi, bx, by, bz,
-                                                buf.opened.data(), &n_opened);
+        buf.count = touching_detail::run_avx512(in, k0, k1, bk, bi, bx, by, bz, buf.opened.data(),
+                                                &n_opened);
         for (int u = 0; u < n_opened; ++u) { // rare: contacts that opened
             const int k = buf.opened[u];
-            list_.hist[k] = contact::History{};
+            ps.hist[k] = contact::History{};
             active[k] = 0;
         }
         return;
     }
 #endif
     int m = 0;
-    for (int i = i0; i < i1; ++i) {
-        const Vec3 ri = r[i];
-        const double Ri = R[i];
-        const bool i_frozen = fz && fz[i];
-        for (int k = start[i]; k < start[i + 1]; ++k) {
-            const int j = nbr[k];
-            const Vec3 d = nearest_image(r[j] - ri, L, half);
-            const double c = Ri + R[j];
-            const bool touching = (d.squaredNorm() < c * c) & (allow_new | (active[k] != 0));
-            // Branch-free compaction: always write, advance only when touching.
-            bk[m] = k;
-            bi[m] = i;
-            bx[m] = d[0];
-            by[m] = d[1];
-            bz[m] = d[2];
-            const bool both_frozen = i_frozen && fz[j];
-            m += touching & !both_frozen;
-            if (!touching & (active[k] != 0)) { // a contact opened: rare
-                list_.hist[k] = contact::History{};
-                active[k] = 0;
-            }
-            if (store && touching && both_frozen) { // kept active: the owner adds +0
-                pair_F_[k].setZero();
-                pair_Qi_[k].setZero();
-                pair_Qj_[k].setZero();
-            }
+    for (int k = k0; k < k1; ++k) {
+        const int i = row[k], j = nbr[k];
+        const Vec3 d = nearest_image(r[j] - r[i], L, half);
+        const double c = R[i] + R[j];
+        const bool touching = (d.squaredNorm() < c * c) & (allow_new | (active[k] != 0));
+        // Branch-free compaction: always write, advance only when touching.
+        bk[m] = k;
+        bi[m] = i;
+        bx[m] = d[0];
+        by[m] = d[1];
+        bz[m] = d[2];
+        const bool both_frozen = fz && fz[i] && fz[j];
+        m += touching & !both_frozen;
+        if (!touching & (active[k] != 0)) { // a contact opened: rare
+            ps.hist[k] = contact::History{};
+            active[k] = 0;
         }
     }
     buf.count = m;
 }
 
-template <bool Scatter, bool Friction>
-void Engine::contact_pass(Touching& buf) {
+template <bool Imported, bool Friction>
+void Engine::contact_pass(const PairSet& ps, Touching& buf, int j_end) {
     // Friction false (mu = 0): the law reads neither the spins nor the old T, n, h, sqrt h
     // (their columns keep the zeros or stale values they hold, unread), T is zero, and each
     // torque half is n x 0 times a lever arm, a signed zero that leaves a sum started from +0
@@ -327,8 +327,9 @@ void Engine::contact_pass(Touching& buf) {
     const Vec3* v = p_.v.data();
     const Vec3* w = p_.omega.data();
     const double* R = p_.R.data();
-    const int* nbr = list_.nbr.data();
-    contact::History* hist = list_.hist.data();
+    const int* nbr = ps.nbr;
+    contact::History* hist = ps.hist;
+    unsigned char* active = ps.active;
     contact::Lanes& ln = buf.lanes;
     const std::size_t s1 = ln.stride(), s2 = 2 * s1;
     double *dx = ln.col(Col::dx), *vx = ln.col(Col::vx), *wix = ln.col(Col::wix);
@@ -390,13 +391,20 @@ void Engine::contact_pass(Touching& buf) {
                 hk.n = Vec3(nx[m], nx[s1 + m], nx[s2 + m]);
                 hk.h = hh[m];
                 hk.sqrt_h = sqrt_h[m];
-                active_[k] = kLive;
+                active[k] = kLive;
             } else {
-                active_[k] = kLazy; // made when read (make_lazy_histories)
+                active[k] = kLazy; // made when read (make_lazy_histories)
             }
         }
         auto load3 = [&](const double* c, int m) { return Vec3(c[m], c[s1 + m], c[s2 + m]); };
-        if constexpr (Scatter) {
+        if constexpr (Imported) { // a lower thread's rows: only the j halves are ours
+            for (int m = 0; m < nc; ++m) {
+                const int j = nbr[ck[m]];
+                force_[j] += load3(Fx, m);
+                if constexpr (Friction) torque_[j] += load3(Qjx, m);
+            }
+            continue; // the row's owner adds the virial
+        } else {
             // One row at a time, the row sphere's sums held in registers: the pairs of row i
             // have j > i, so nothing else adds to force_[i] or torque_[i] while they are
             // added, and the sums are the same operations in the same order.
@@ -407,41 +415,14 @@ void Engine::contact_pass(Touching& buf) {
                     const int j = nbr[ck[m]];
                     const Vec3 F = load3(Fx, m);
                     Fi -= F;
-                    force_[j] += F;
-                    if constexpr (Friction) {
-                        Qi += load3(Qix, m);
-                        torque_[j] += load3(Qjx, m);
+                    if constexpr (Friction) Qi += load3(Qix, m);
+                    if (j < j_end) { // else a higher thread's sphere: it adds the half itself
+                        force_[j] += F;
+                        if constexpr (Friction) torque_[j] += load3(Qjx, m);
                     }
                 }
                 force_[i] = Fi;
                 if constexpr (Friction) torque_[i] = Qi;
-            }
-        } else {
-            for (int m = 0; m < nc; ++m) { // threads: engine.hpp, defer_
-                const int k = ck[m], i = ci[m];
-                const int j = nbr[k];
-                const Vec3 F = load3(Fx, m);
-                Vec3 Qi, Qj;
-                if constexpr (Friction) {
-                    Qi = load3(Qix, m);
-                    Qj = load3(Qjx, m);
-                }
-                const unsigned d = defer_[k];
-                if ((d & 1u) == 0) {
-                    force_[slot_[i]] -= F;
-                    if constexpr (Friction) torque_[slot_[i]] += Qi;
-                }
-                if ((d & 2u) == 0) {
-                    force_[slot_[j]] += F;
-                    if constexpr (Friction) torque_[slot_[j]] += Qj;
-                }
-                if (d != 0) {
-                    pair_F_[k] = F;
-                    if constexpr (Friction) {
-                        pair_Qi_[k] = Qi;
-                        pair_Qj_[k] = Qj;
-                    }
-                }
             }
         }
         // The virial, W += F d^T per pair in pair order within a block of rows, its nine sums
@@ -470,7 +451,7 @@ void Engine::contact_pass(Touching& buf) {
             m0 = m1;
         }
     }
-    if (count > 0) virial_blocks_[block] = W;
+    if (!Imported && count > 0) virial_blocks_[block] = W;
 }
 
 namespace {
@@ -483,18 +464,6 @@ inline void prefetch_write(const void* p) {
 #endif
 }
 
-/// x where `on`, +0 otherwise, by masking the bits (a stale slot is never read as a number).
-inline Vec3 masked(const Vec3& x, unsigned char on) {
-    const std::uint64_t m = 0 - static_cast<std::uint64_t>(on != 0);
-    Vec3 out;
-    for (int a = 0; a < 3; ++a) {
-        std::uint64_t b = 0;
-        std::memcpy(&b, &x[a], sizeof b);
-        b &= m;
-        std::memcpy(&out[a], &b, sizeof b);
-    }
-    return out;
-}
 } // namespace
 
 void Engine::prefetch_foreign(int t) const {
@@ -517,13 +486,13 @@ void Engine::prefetch_foreign(int t) const {
 }
 
 void Engine::prefetch_shared_for_write(int t, bool positions) const {
-    // Thread t's late spheres are those a lower thread reads in its pair pass: their lines of r,
-    // v (drift) and of v, omega (late kick) are in the reader's cache too. Asked for writing all
-    // at once, the lines' ownership moves in parallel instead of one store at a time.
+    // Thread t's spheres that other threads read in their pair passes: their lines of r, v
+    // (drift) and of v, omega (kick) are in the readers' caches too. Asked for writing all at
+    // once, the lines' ownership moves in parallel instead of one store at a time.
     const Vec3* r = p_.r.data();
     const Vec3* v = p_.v.data();
     const Vec3* w = p_.omega.data();
-    for (const auto& [i0, i1] : late_runs_[t])
+    for (const auto& [i0, i1] : shared_runs_[t])
         for (int i = i0; i < i1 + 2; i += 2) {
             const int j = std::min(i, i1 - 1);
             if (positions) prefetch_write(r + j);
@@ -532,43 +501,19 @@ void Engine::prefetch_shared_for_write(int t, bool positions) const {
         }
 }
 
-void Engine::add_deferred(int s0, int s1) {
-    // After the barrier that ends the pair pass: the halves other threads stored, in the order
-    // a single-thread scatter adds them (in-list by ascending i, then the own row). A pair not
-    // evaluated this step (active_ 0) adds +0, which leaves a sum started from +0 unchanged.
-    const unsigned char* active = active_.data();
-    const bool friction = law_.mu > 0.0;
-    for (int s = s0; s < s1; ++s) {
-        const int u1 = list_.in_start[s + 1];
-        const bool own = own_row_deferred_[s] != 0;
-        if (defer_begin_[s] == u1 && !own) continue;
-        Vec3 F = force_[slot_[s]], Q = torque_[slot_[s]]; // the writer's sum
-        for (int u = defer_begin_[s]; u < u1; ++u) {
-            const int k = list_.in_pair[u];
-            F += masked(pair_F_[k], active[k]);
-            if (friction) Q += masked(pair_Qj_[k], active[k]);
-        }
-        if (own)
-            for (int k = list_.start[s]; k < list_.start[s + 1]; ++k) {
-                F -= masked(pair_F_[k], active[k]);
-                if (friction) Q += masked(pair_Qi_[k], active[k]);
-            }
-        force_[s] = F;
-        torque_[s] = Q; // without friction, +0 (contact_pass)
-    }
-}
-
 void Engine::compute_forces() {
     // One thread; run_threads() runs the same passes inside its parallel region.
     for (auto& b : virial_blocks_)
         b.setZero();
     std::fill(force_.begin(), force_.end(), Vec3::Zero());
     std::fill(torque_.begin(), torque_.end(), Vec3::Zero());
-    find_touching(0, static_cast<int>(p_.size()), touching_[0]);
+    const int n = static_cast<int>(p_.size());
+    const PairSet all = list_pairs();
+    find_touching(all, 0, list_.start[n], touching_[0]);
     if (law_.mu > 0.0)
-        contact_pass<true, true>(touching_[0]);
+        contact_pass<false, true>(all, touching_[0], n);
     else
-        contact_pass<true, false>(touching_[0]);
+        contact_pass<false, false>(all, touching_[0], n);
     virial_.setZero();
     for (const auto& b : virial_blocks_)
         virial_ += b;
@@ -691,7 +636,7 @@ void Engine::kick(int i0, int i1, Eigen::Matrix3d& mvv) {
     mvv = acc;
 }
 
-void Engine::kick_store(int i0, int i1, const char* pick, char want) {
+void Engine::kick_store(int i0, int i1) {
     // kick()'s velocity updates, each sphere's vmid stored (vmid_) for kinetic_sum(), which
     // skips the frozen spheres as kick() does.
     const KickArrays k = kick_arrays();
@@ -702,13 +647,12 @@ void Engine::kick_store(int i0, int i1, const char* pick, char want) {
             reinterpret_cast<double*>(k.v + i0), reinterpret_cast<double*>(k.w + i0),
             reinterpret_cast<const double*>(k.force + i0),
             reinterpret_cast<const double*>(k.torque + i0), k.dt_over_m + i0, k.dt_over_I + i0,
-            i1 - i0, reinterpret_cast<double*>(vmid + i0), pick == nullptr ? nullptr : pick + i0,
-            want);
+            i1 - i0, reinterpret_cast<double*>(vmid + i0));
         return;
     }
 #endif
     for (int i = i0; i < i1; ++i)
-        if (pick == nullptr || pick[i] == want) kick_sphere(k, i, vmid[i]);
+        kick_sphere(k, i, vmid[i]);
 }
 
 void Engine::kinetic_sum(int i0, int i1, Eigen::Matrix3d& mvv) const {
@@ -835,14 +779,14 @@ inline void wait_for(const KineticLink& link, long s, long limit) {
 
 void Engine::run_threads(long steps) {
     // One parallel region for all the steps. Each thread drifts, tests and kicks the spheres of
-    // its own rows (bounds_) and runs the pair passes of those rows; the writers add straight
-    // into their slots, the owners add the deferred halves after a barrier (engine.hpp). m v v^T
-    // is a chain: thread 0 kicks its spheres (all written by itself) before the barrier, summing
-    // from zero; thread t > 0 adds its deferred halves, waits for thread t - 1's sum and kicks
-    // its spheres on from it; the last thread sums the virial blocks and updates the cell. Every
-    // floating-point operation is the one of step_one(), in the same order: the same bits for any
-    // thread count. Three barriers per step: after the drift (the rebuild decision), after the
-    // pair pass, after the cell.
+    // its own rows (bounds_) and runs the pair passes of those rows and of its imported pairs,
+    // summing its spheres' forces whole (engine.hpp). m v v^T is a chain: thread 0 kicks its
+    // spheres summing from zero; thread t > 0 kicks its spheres, waits for thread t - 1's sum and
+    // adds its spheres' terms to it; the last thread sums the virial blocks and updates the cell.
+    // Every floating-point operation is the one of step_one(), in the same order: the same bits
+    // for any thread count. Three barriers per step: after the drift (the rebuild decision; the
+    // positions complete), after the pair passes (no thread reads the velocities any more), after
+    // the cell.
     if (steps <= 0) return;
     const int nt = opt_.threads;
     over_.assign(nt, 0);
@@ -873,7 +817,7 @@ void Engine::run_threads(long steps) {
         for (long s = 0; team_complete && s < steps; ++s) {
             {
                 const int a = bounds_[t], b = bounds_[t + 1];
-                if (t > 0) prefetch_shared_for_write(t, true);
+                prefetch_shared_for_write(t, true);
                 const double vmax2 = drift(a, b, ratio);
                 over_[t] = rebuild_due(t, a, b, ratio, vmax2);
             }
@@ -891,42 +835,45 @@ void Engine::run_threads(long steps) {
                 barrier.wait(); // bounds_ may have changed
             }
             if (stop) break; // every thread reads it after the same barrier
-            // Each thread zeroes what only it writes in the pair pass (the slots of the spheres
-            // it writes, engine.hpp; its virial blocks), after the rebuild that may move them.
-            const int a = bounds_[t], b = bounds_[t + 1];
+            // Each thread zeroes its spheres' sums and its virial blocks, after the rebuild
+            // that may move them.
+            const int a = bounds_[t], b = bounds_[t + 1], c = split_[t];
             std::fill(force_.begin() + a, force_.begin() + b, Vec3::Zero());
             std::fill(torque_.begin() + a, torque_.begin() + b, Vec3::Zero());
-            const int h0 = halo_begin_[t], h1 = halo_end_[t];
-            std::fill(force_.begin() + h0, force_.begin() + h1, Vec3::Zero());
-            std::fill(torque_.begin() + h0, torque_.begin() + h1, Vec3::Zero());
             for (int blk = a / kVirialBlock; blk < (b + kVirialBlock - 1) / kVirialBlock; ++blk)
                 virial_blocks_[blk].setZero();
             prefetch_foreign(t);
-            find_touching(a, b, touching_[t]);
-            if (law_.mu > 0.0)
-                contact_pass<false, true>(touching_[t]);
-            else
-                contact_pass<false, false>(touching_[t]);
-            KineticLink& mine = chain[t];
-            if (t == 0) { // no other thread adds to thread 0's spheres: they are complete
-                mine.sum.setZero();
-                kick(a, b, mine.sum);
-                mine.step.store(s, std::memory_order_release);
-            } else { // the spheres no lower thread writes or reads
-                kick_store(a, b, own_row_deferred_.data(), 0);
+            // The rows' second part first: the foreign lines that the first part's rows and the
+            // imported pairs read arrive meanwhile.
+            const PairSet all = list_pairs();
+            Imports& im = imports_[t];
+            const PairSet imp{im.nbr.data(), im.row.data(), im.active.data(), im.hist.data()};
+            find_touching(all, list_.start[c], list_.start[b], touching_b_[t]);
+            find_touching(all, list_.start[a], list_.start[c], touching_[t]);
+            find_touching(imp, 0, static_cast<int>(im.nbr.size()), touching_imp_[t]);
+            if (law_.mu > 0.0) {
+                contact_pass<true, true>(imp, touching_imp_[t], b);
+                contact_pass<false, true>(all, touching_[t], b);
+                contact_pass<false, true>(all, touching_b_[t], b);
+            } else {
+                contact_pass<true, false>(imp, touching_imp_[t], b);
+                contact_pass<false, false>(all, touching_[t], b);
+                contact_pass<false, false>(all, touching_b_[t], b);
             }
             barrier.wait();
-            if (t > 0) { // the spheres a lower thread writes: their sums are complete now
-                prefetch_shared_for_write(t, false);
-                for (const auto& [i0, i1] : late_runs_[t])
-                    add_deferred(i0, i1);
-                kick_store(a, b, own_row_deferred_.data(), 1);
+            prefetch_shared_for_write(t, false);
+            KineticLink& mine = chain[t];
+            if (t == 0) {
+                mine.sum.setZero();
+                kick(a, b, mine.sum);
+            } else {
+                kick_store(a, b);
                 const KineticLink& lower = chain[t - 1];
                 wait_for(lower, s, barrier.limit());
                 mine.sum = lower.sum;
                 kinetic_sum(a, b, mine.sum);
-                mine.step.store(s, std::memory_order_release);
             }
+            mine.step.store(s, std::memory_order_release);
             if (t == nt - 1) {
                 virial_.setZero();
                 for (const auto& blk : virial_blocks_)

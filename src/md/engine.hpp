@@ -114,48 +114,60 @@ class Engine {
     };
     KickArrays kick_arrays();
     static bool kick_sphere(const KickArrays& k, int i, Vec3& vmid);
-    /// kick()'s velocity updates of the spheres of [i0, i1) with pick[i] == want, their
-    /// mid-step velocities into vmid_.
-    void kick_store(int i0, int i1, const char* pick, char want);
+    /// kick()'s velocity updates of spheres [i0, i1), their mid-step velocities into vmid_.
+    void kick_store(int i0, int i1);
     /// kick()'s m v v^T sum over spheres [i0, i1) from vmid_, added to mvv.
     void kinetic_sum(int i0, int i1, Eigen::Matrix3d& mvv) const;
     void finish_step(const Eigen::Matrix3d& mvv);
     void step_one();
     /// threads > 1: `steps` steps in one parallel region, three barriers per step.
     void run_threads(long steps);
+    /// Per-thread ranges of rows (bounds_): equal work, the imported pairs counted.
     void partition();
-    /// Which halves of each pair's force a thread adds straight into force_ and which wait for
-    /// the owner of the sphere (threads > 1; see defer_ below).
-    void assign_writers();
-    void add_deferred(int s0, int s1);
+    /// Each thread's imported pairs, the spheres it reads of other threads (foreign_) and
+    /// its spheres that other threads read (shared_runs_), threads > 1.
+    void assign_imports();
     /// Asks for the cache lines of foreign_[t] (positions, velocities, spins) at once.
     void prefetch_foreign(int t) const;
-    /// Asks for writing the lines of thread t's late spheres (late_runs_[t]): r and v before
-    /// the drift (positions), v and omega before the late kick.
+    /// Asks for writing the lines of thread t's spheres that other threads read (shared_runs_):
+    /// r and v before the drift (positions), v and omega before the kick.
     void prefetch_shared_for_write(int t, bool positions) const;
     /// Writes the histories of the kLazy pairs (active_) from the positions.
     void make_lazy_histories();
     void after_build();
-    /// Pass 1 over the listed pairs of rows [i0, i1): nearest image and distance only;
-    /// compacts the touching pairs into `buf` and forgets the history of pairs that opened.
-    /// Separate from the contact pass because touching-or-not is a coin toss in a dense
-    /// packing: a branch there mispredicts about every other pair.
+    /// A set of pairs the two passes run on: the list's (pair index k, its row and neighbour,
+    /// history and active_ byte), or a thread's imported pairs, with their own copies.
+    struct PairSet {
+        const int* nbr;
+        const int* row;
+        unsigned char* active;
+        contact::History* hist;
+    };
+    PairSet list_pairs();
+    /// Pass 1 over pairs [k0, k1) of `ps`: nearest image and distance only; compacts the
+    /// touching pairs into `buf` and forgets the history of pairs that opened. Separate from the
+    /// contact pass because touching-or-not is a coin toss in a dense packing: a branch there
+    /// mispredicts about every other pair.
     struct Touching {
-        std::vector<int> k, i;          ///< pair index and its row
+        std::vector<int> k, i;          ///< pair index (into the PairSet) and its row
         std::vector<double> dx, dy, dz; ///< branch vector r_j - r_i (nearest image)
         std::vector<int> opened;        ///< pairs whose contact opened (vector pass)
         /// Columns for the lane kernel, one chunk of contacts at a time (kChunk, engine.cpp).
         contact::Lanes lanes;
         int count = 0;
+        /// Room for `pairs` pairs (+ 8: the vector pass stores whole vectors).
+        void reserve(int pairs);
     };
-    void find_touching(int i0, int i1, Touching& buf);
+    void find_touching(const PairSet& ps, int k0, int k1, Touching& buf);
     /// Pass 2: the contact law on the touching pairs, in three loops: gather the pair data into
     /// columns, the lane kernel (contact/lanes.hpp: 4 or 8 contacts per instruction, the same
-    /// bits as contact::evaluate), then write back histories and forces in pair order. Scatter: add
-    /// straight into force_ / torque_ (one thread); otherwise into the writers' slots or per pair
-    /// (defer_). Friction: mu > 0 (without, spins and torques are left out). Virial in blocks.
-    template <bool Scatter, bool Friction>
-    void contact_pass(Touching& buf);
+    /// bits as contact::evaluate), then write back histories and forces in pair order: each
+    /// row's own sums held in registers, the j half added to force_[j] / torque_[j] when j <
+    /// j_end (a higher thread's sphere is that thread's to sum). Imported: pairs of a lower
+    /// thread's rows, only their j halves added, no virial. Friction: mu > 0 (without, spins and
+    /// torques are left out). Virial in blocks.
+    template <bool Imported, bool Friction>
+    void contact_pass(const PairSet& ps, Touching& buf, int j_end);
 
     Packing& p_;
     Options opt_;
@@ -168,30 +180,28 @@ class Engine {
     std::vector<Vec3> force_, torque_;
     // Determinism with threads. A single thread adds each pair's force to its two spheres in
     // list order, so sphere s sums the pairs where it is j by ascending i, then its own row.
-    // With threads, each owns a range of rows (bounds_). The lowest thread whose rows touch s
-    // (its writer) adds its pairs of s straight into s's slot (slot_: force_[s], or a block of
-    // the writer's own), in list order: they come first in the one-thread order. Every later
-    // contribution (pairs of higher threads' rows) is stored at its list index, and the owner
-    // of s adds those after a barrier, again in list order. Every sum is therefore the one-thread
-    // sum, operation for operation: the same bits for any thread count and any partition, so a
-    // resumed run repeats an uninterrupted one.
-    std::vector<Vec3> pair_F_, pair_Qi_, pair_Qj_; ///< per listed pair (threads > 1)
-    /// Per listed pair: bit 0, the i half waits for i's owner; bit 1, the j half for j's.
-    std::vector<unsigned char> defer_;
-    /// Per sphere: the first index into list_.in_pair whose pair waits (the rest of its in-list
-    /// waits too: rows ascend), and whether its own row's halves wait, i.e. whether a lower
-    /// thread writes it.
-    std::vector<int> defer_begin_;
-    std::vector<char> own_row_deferred_;
-    /// Per sphere: where its writer sums (itself, or the writer's block past n in force_);
-    /// per thread: its block [halo_begin_, halo_end_).
-    std::vector<int> slot_, halo_begin_, halo_end_;
-    /// Per thread: the other threads' spheres its rows reach, one per cache line of r (and of
-    /// v and omega, at the same offsets), ascending (prefetch_foreign()).
+    // With threads, each owns a range of rows and of spheres (bounds_) and sums its spheres'
+    // forces whole, in that order: first its imported pairs, those of lower threads' rows whose
+    // j is its own (ascending in the list), whose j halves only it adds, then its own rows (the
+    // j halves of spheres of higher threads left to them). An imported pair is evaluated twice,
+    // by the owner of its row (which keeps its history in the list) and by the owner of its j,
+    // which keeps a copy of the history (Imports::hist) that the same operations on the same
+    // inputs keep equal to the list's, bit for bit; the copy is taken from the list when the list
+    // is built (between runs only make_lazy_histories writes histories, of frictionless pairs,
+    // whose copies are not read). Every sum is the one-thread sum, operation for operation:
+    // the same bits for any thread count and any partition, so a resumed run repeats an
+    // uninterrupted one. No thread writes another's force sums, and nothing waits for one.
+    struct Imports {
+        std::vector<int> nbr, row;          ///< j and i of each imported pair, in list order
+        std::vector<unsigned char> active;  ///< the copy of active_
+        std::vector<contact::History> hist; ///< the copy of list_.hist
+    };
+    std::vector<Imports> imports_; ///< per thread (threads > 1)
+    /// Per thread: the other threads' spheres it reads, one per cache line of r (and of v and
+    /// omega, at the same offsets), ascending (prefetch_foreign()).
     std::vector<std::vector<int>> foreign_;
-    /// Per thread t > 0: the runs of its late spheres (own_row_deferred_), kicked after the
-    /// barrier that ends the pair pass (run_threads()).
-    std::vector<std::vector<std::pair<int, int>>> late_runs_;
+    /// Per thread: the runs of its spheres that other threads read.
+    std::vector<std::vector<std::pair<int, int>>> shared_runs_;
     std::vector<Vec3> vmid_; ///< per sphere: mid-step velocity (threads > 1)
     /// Per listed pair: 0, not touching at the last evaluation; kLive, touching, its history in
     /// list_.hist; kLazy, touching, evaluated by the frictionless pass, which writes no history
@@ -208,8 +218,12 @@ class Engine {
     /// the allowed displacement no sphere can be over it and the exact test is skipped. The
     /// rebuilds therefore happen at exactly the steps they did with the exact test every step.
     std::vector<double> disp_bound_;
-    std::vector<Touching> touching_; ///< per thread
-    std::vector<int> bounds_;        ///< per-thread ranges of i, block aligned
+    /// Per thread: the touching pairs of its rows in two parts, [bounds_[t], split_[t]) and
+    /// [split_[t], bounds_[t + 1]) (the second found first: prefetch_foreign()'s lines arrive
+    /// meanwhile), and of its imported pairs.
+    std::vector<Touching> touching_, touching_b_, touching_imp_;
+    std::vector<int> split_;
+    std::vector<int> bounds_; ///< per-thread ranges of i, block aligned
     /// The virial is summed per block of kVirialBlock rows (in pair order), then the blocks
     /// in order: the same bits for any thread partition aligned to blocks.
     static constexpr int kVirialBlock = 64;

@@ -18,12 +18,10 @@ double drift_avx512(double* r, double* v, int n, const double ratio[3], const do
 void kick_avx512(double* v, double* w, const double* F, const double* Q, const double* dt_over_m,
                  const double* dt_over_I, const double* mass, int n, double mvv[9]);
 
-/// Spheres [0, n), none frozen, no external force, or those with pick[i] == want: the velocity
-/// updates of kick_avx512, and each sphere's vmid stored at vmid[3 i .. 3 i + 2] instead of
-/// summed. The other spheres' v, w and vmid are left as they are (masked stores).
+/// Spheres [0, n), none frozen, no external force: the velocity updates of kick_avx512, and
+/// each sphere's vmid stored at vmid[3 i .. 3 i + 2] instead of summed.
 void kick_store_avx512(double* v, double* w, const double* F, const double* Q,
-                       const double* dt_over_m, const double* dt_over_I, int n, double* vmid,
-                       const char* pick = nullptr, char want = 0);
+                       const double* dt_over_m, const double* dt_over_I, int n, double* vmid);
 
 /// mvv[a + 3 b] += (m vmid_a) vmid_b for spheres [0, n) in sphere order, from stored vmid: the
 /// sums of kick_avx512.

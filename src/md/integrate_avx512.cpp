@@ -193,13 +193,12 @@ class KineticSum {
     double acc22_;
 };
 
-/// v += dt_over_m F and w += dt_over_I Q for the block of 8 spheres at i, stored in the lanes
-/// of `lanes` (one mask per vector of the block's 24 doubles); its vmid into vm, the same lanes,
-/// and, WithMass, m vmid into mv (24 aligned doubles, every lane).
+/// v += dt_over_m F and w += dt_over_I Q for the block of 8 spheres at i; its vmid into vm and,
+/// WithMass, m vmid into mv (24 aligned doubles).
 template <bool WithMass>
-inline void kick_block(const __m512i S[3], const __mmask8 lanes[3], double* v, double* w,
-                       const double* F, const double* Q, const double* dt_over_m,
-                       const double* dt_over_I, int i, double* vm, const double* mass, double* mv) {
+inline void kick_block(const __m512i S[3], double* v, double* w, const double* F, const double* Q,
+                       const double* dt_over_m, const double* dt_over_I, int i, double* vm,
+                       const double* mass, double* mv) {
     const __m512d half = _mm512_set1_pd(0.5);
     const __m512d dm8 = _mm512_loadu_pd(dt_over_m + i);
     const __m512d dI8 = _mm512_loadu_pd(dt_over_I + i);
@@ -210,12 +209,12 @@ inline void kick_block(const __m512i S[3], const __mmask8 lanes[3], double* v, d
         const __m512d vold = _mm512_loadu_pd(v + o);
         const __m512d vnew =
             _mm512_add_pd(vold, _mm512_mul_pd(spread(S[q], dm8), _mm512_loadu_pd(F + o)));
-        _mm512_mask_storeu_pd(v + o, lanes[q], vnew);
+        _mm512_storeu_pd(v + o, vnew);
         const __m512d wn = _mm512_add_pd(_mm512_loadu_pd(w + o),
                                          _mm512_mul_pd(spread(S[q], dI8), _mm512_loadu_pd(Q + o)));
-        _mm512_mask_storeu_pd(w + o, lanes[q], wn);
+        _mm512_storeu_pd(w + o, wn);
         const __m512d vmid = _mm512_mul_pd(half, _mm512_add_pd(vold, vnew));
-        _mm512_mask_storeu_pd(vm + 8 * q, lanes[q], vmid);
+        _mm512_storeu_pd(vm + 8 * q, vmid);
         if constexpr (WithMass) _mm512_store_pd(mv + 8 * q, _mm512_mul_pd(spread(S[q], m8), vmid));
     }
 }
@@ -243,12 +242,11 @@ inline void kick_one(double* v, double* w, const double* F, const double* Q,
 void kick_avx512(double* v, double* w, const double* F, const double* Q, const double* dt_over_m,
                  const double* dt_over_I, const double* mass, int n, double mvv[9]) {
     const __m512i S[3] = {spread_index(0), spread_index(1), spread_index(2)};
-    const __mmask8 all[3] = {0xFF, 0xFF, 0xFF};
     KineticSum sum(mvv);
     int i = 0;
     for (; i + 8 <= n; i += 8) {
         alignas(64) double vm[32], mv[32]; // vmid and m vmid of the block (+8: whole loads)
-        kick_block<true>(S, all, v, w, F, Q, dt_over_m, dt_over_I, i, vm, mass, mv);
+        kick_block<true>(S, v, w, F, Q, dt_over_m, dt_over_I, i, vm, mass, mv);
         sum.add_block(vm, mv); // sphere by sphere, in order: the scalar loop's sums
     }
     sum.store(mvv);
@@ -260,33 +258,13 @@ void kick_avx512(double* v, double* w, const double* F, const double* Q, const d
 }
 
 void kick_store_avx512(double* v, double* w, const double* F, const double* Q,
-                       const double* dt_over_m, const double* dt_over_I, int n, double* vmid,
-                       const char* pick, char want) {
+                       const double* dt_over_m, const double* dt_over_I, int n, double* vmid) {
     const __m512i S[3] = {spread_index(0), spread_index(1), spread_index(2)};
     int i = 0;
-    for (; i + 8 <= n; i += 8) {
-        // The picked spheres of the block, and the lanes of their components (sphere k: lanes
-        // 3k .. 3k + 2 of the block's 24): the others' lanes are computed and not stored.
-        unsigned m = 0xFFu;
-        if (pick != nullptr) {
-            m = 0;
-            for (int k = 0; k < 8; ++k)
-                m |= static_cast<unsigned>(pick[i + k] == want) << k;
-            if (m == 0) continue;
-        }
-        __mmask8 lanes[3];
-        for (int q = 0; q < 3; ++q) {
-            unsigned x = 0;
-            for (int l = 0; l < 8; ++l)
-                x |= ((m >> ((8 * q + l) / 3)) & 1u) << l;
-            lanes[q] = static_cast<__mmask8>(x);
-        }
-        kick_block<false>(S, lanes, v, w, F, Q, dt_over_m, dt_over_I, i, vmid + 3 * i, nullptr,
-                          nullptr);
-    }
+    for (; i + 8 <= n; i += 8)
+        kick_block<false>(S, v, w, F, Q, dt_over_m, dt_over_I, i, vmid + 3 * i, nullptr, nullptr);
     for (; i < n; ++i)
-        if (pick == nullptr || pick[i] == want)
-            kick_one<false>(v, w, F, Q, dt_over_m, dt_over_I, i, vmid + 3 * i, nullptr, nullptr);
+        kick_one<false>(v, w, F, Q, dt_over_m, dt_over_I, i, vmid + 3 * i, nullptr, nullptr);
 }
 
 void kinetic_sum_avx512(const double* vmid, const double* mass, int n, double mvv[9]) {

@@ -57,15 +57,6 @@ void VerletList::build(const Cell& cell, const std::vector<Vec3>& r, const std::
     nbr.swap(new_nbr);
     hist.swap(new_hist);
     if (carried) carried->swap(new_carried);
-    in_start.assign(n + 1, 0);
-    for (int j : nbr)
-        ++in_start[j + 1];
-    for (int i = 0; i < n; ++i)
-        in_start[i + 1] += in_start[i];
-    in_pair.resize(nbr.size());
-    std::vector<int> fill(in_start.begin(), in_start.end() - 1);
-    for (int k = 0; k < static_cast<int>(nbr.size()); ++k)
-        in_pair[fill[nbr[k]]++] = k;
     s0_.resize(n);
     for (int i = 0; i < n; ++i)
         s0_[i] = r[i].cwiseQuotient(cell.L);

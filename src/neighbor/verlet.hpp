@@ -45,10 +45,6 @@ class VerletList {
     std::vector<int> start;             ///< n + 1 row offsets
     std::vector<int> nbr;               ///< j of each listed pair
     std::vector<contact::History> hist; ///< history of each listed pair
-    /// The transpose: the list indices k of the pairs (i, j) with nbr[k] == j, for each j,
-    /// ascending in k, at in_pair[in_start[j] .. in_start[j+1]). Lets a sphere gather its
-    /// force in the order a serial scatter would add it.
-    std::vector<int> in_start, in_pair;
 
   private:
     std::vector<Vec3> s0_; ///< scaled positions at build
