@@ -3,8 +3,9 @@
 // own half, the second from its copy of the contact history), on a frictional gas compressed under
 // stress control until it jams, with neighbour rebuilds, with equal and unequal radii (the lane
 // kernel's inputs differ: m_eff and sqrt(R*) per pair), with the lattice's numbering and a shuffled
-// one, with frozen spheres and external forces (treatment II's modes), and without friction (spins
-// and torques left out).
+// one, with frozen spheres and external forces (treatment II's modes), without friction (spins
+// and torques left out), and in a packing too small for three threads' blocks; each then goes on
+// without new contacts, a sphere frozen between two runs.
 #include "geometry/lattice.hpp"
 #include "md/engine.hpp"
 
@@ -38,8 +39,8 @@ Packing shuffled(const Packing& q, std::uint64_t seed) {
     return p;
 }
 
-Packing gas(bool polydisperse, bool shuffle = false, double mu = 0.3) {
-    Packing p = fcc_lattice(5, 0.6, 1.0, 4928459); // 500 spheres
+Packing gas(bool polydisperse, bool shuffle = false, double mu = 0.3, int cells = 5) {
+    Packing p = fcc_lattice(cells, 0.6, 1.0, 4928459); // 4 cells^3 spheres
     p.material.kappa = 39000.0;
     p.material.nu = 0.3;
     p.material.mu = mu;
@@ -56,12 +57,13 @@ Packing gas(bool polydisperse, bool shuffle = false, double mu = 0.3) {
 struct Result {
     Packing p;
     int builds = 0;
+    std::size_t contacts = 0; ///< after the first engine's runs
     double pressure = 0.0;
 };
 
 Result simulate(bool polydisperse, int threads, bool shuffle = false, bool frozen = false,
-                double mu = 0.3) {
-    Result out{gas(polydisperse, shuffle, mu)};
+                double mu = 0.3, int cells = 5) {
+    Result out{gas(polydisperse, shuffle, mu, cells)};
     md::Options o;
     o.threads = threads;
     md::Modes modes;
@@ -72,28 +74,43 @@ Result simulate(bool polydisperse, int threads, bool shuffle = false, bool froze
             modes.frozen[i] = 1;
     }
     md::Engine e(out.p, o, modes);
-    // Runs of different lengths and single steps: each run is one parallel region.
+    // Runs of different lengths and single steps: each run is one parallel region; the
+    // contacts read between runs (without friction that writes the list's histories, not the
+    // threads' copies of them).
     e.run(1000);
     e.step();
+    e.sync_contacts();
     e.run(1999);
     e.sync_contacts();
     out.builds = e.neighbours().builds();
-    out.pressure = e.last_stress().pressure();
+    out.contacts = out.p.contacts.size();
+    // Then the jammed packing without new contacts (the divalent test's mode), a sphere frozen
+    // between two runs.
+    md::Modes closed;
+    closed.no_new_contacts = true;
+    md::Engine e2(out.p, o, closed);
+    e2.run(300);
+    e2.freeze(3);
+    e2.run(300);
+    e2.sync_contacts();
+    out.pressure = e2.last_stress().pressure();
     return out;
 }
 
 } // namespace
 
 TEST(Threads, OneTwoAndThreeThreadsGiveTheSameBits) {
-    for (int c = 0; c < 5; ++c) {
-        const bool poly = c == 1, shuffle = c >= 2, frozen = c == 3;
+    for (int c = 0; c < 6; ++c) {
+        const bool poly = c == 1, shuffle = c >= 2 && c < 5, frozen = c == 3;
         const double mu = c == 4 ? 0.0 : 0.3; // frictionless: no torques are summed
-        const Result one = simulate(poly, 1, shuffle, frozen, mu);
-        ASSERT_GT(one.p.contacts.size(), 200u)
-            << "the test needs a contact network, got " << one.p.contacts.size();
+        // 108 spheres: rows in blocks of 64, so three threads leave one without rows.
+        const int cells = c == 5 ? 3 : 5;
+        const Result one = simulate(poly, 1, shuffle, frozen, mu, cells);
+        ASSERT_GT(5 * one.contacts, 2 * one.p.size())
+            << "the test needs a contact network, got " << one.contacts;
         ASSERT_GT(one.builds, 1) << "the test needs neighbour rebuilds";
         for (int threads : {2, 3}) {
-            const Result t = simulate(poly, threads, shuffle, frozen, mu);
+            const Result t = simulate(poly, threads, shuffle, frozen, mu, cells);
             EXPECT_EQ(t.pressure, one.pressure) << threads << " threads, case " << c;
             EXPECT_EQ(t.p.cell.L, one.p.cell.L);
             ASSERT_EQ(t.p.contacts.size(), one.p.contacts.size());

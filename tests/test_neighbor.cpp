@@ -1,5 +1,5 @@
 // Tests of neighbor/: the Verlet list lists exactly the pairs with gap < skin (brute force),
-// rows sorted by j with a consistent transpose, contact histories kept across a rebuild and
+// rows sorted by j, contact histories kept across a rebuild and
 // seeded from a packing, and needs_rebuild true once a displacement or the cell's shrinkage
 // could have eaten the skin.
 #include "geometry/packing.hpp"

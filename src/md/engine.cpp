@@ -11,8 +11,6 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <cstdint>
-#include <cstring>
 #include <exception>
 #include <memory>
 #include <stdexcept>
@@ -786,7 +784,7 @@ void Engine::run_threads(long steps) {
     // Every floating-point operation is the one of step_one(), in the same order: the same bits
     // for any thread count. Three barriers per step: after the drift (the rebuild decision; the
     // positions complete), after the pair passes (no thread reads the velocities any more), after
-    // the cell.
+    // the cell; one more after a list rebuild.
     if (steps <= 0) return;
     const int nt = opt_.threads;
     over_.assign(nt, 0);
@@ -840,7 +838,10 @@ void Engine::run_threads(long steps) {
             const int a = bounds_[t], b = bounds_[t + 1], c = split_[t];
             std::fill(force_.begin() + a, force_.begin() + b, Vec3::Zero());
             std::fill(torque_.begin() + a, torque_.begin() + b, Vec3::Zero());
-            for (int blk = a / kVirialBlock; blk < (b + kVirialBlock - 1) / kVirialBlock; ++blk)
+            // (A thread left without rows, a small packing, zeroes nothing: its empty range at
+            // n would name the last thread's block.)
+            for (int blk = a / kVirialBlock; a < b && blk < (b + kVirialBlock - 1) / kVirialBlock;
+                 ++blk)
                 virial_blocks_[blk].setZero();
             prefetch_foreign(t);
             // The rows' second part first: the foreign lines that the first part's rows and the

@@ -120,7 +120,8 @@ class Engine {
     void kinetic_sum(int i0, int i1, Eigen::Matrix3d& mvv) const;
     void finish_step(const Eigen::Matrix3d& mvv);
     void step_one();
-    /// threads > 1: `steps` steps in one parallel region, three barriers per step.
+    /// threads > 1: `steps` steps in one parallel region, three barriers per step (four when
+    /// the list is rebuilt).
     void run_threads(long steps);
     /// Per-thread ranges of rows (bounds_): equal work, the imported pairs counted.
     void partition();
@@ -136,7 +137,8 @@ class Engine {
     void make_lazy_histories();
     void after_build();
     /// A set of pairs the two passes run on: the list's (pair index k, its row and neighbour,
-    /// history and active_ byte), or a thread's imported pairs, with their own copies.
+    /// history and active_ byte), or a thread's imported pairs, with their own copies; both in
+    /// list order, the order in which each sphere's sums are defined.
     struct PairSet {
         const int* nbr;
         const int* row;

@@ -42,8 +42,10 @@ int run_avx512(const Input& in, int k0, int k1, int* out_k, int* out_i, double* 
         __m512d rix, riy, riz;
         const int i0 = ip[0];
         const __m256i di = _mm256_sub_epi32(iv, _mm256_set1_epi32(i0));
-        if (i0 + 8 <= in.n &&
-            _mm256_movemask_epi8(_mm256_cmpgt_epi32(di, _mm256_set1_epi32(7))) == 0) {
+        // (0 <= di <= 7 checked both ways: a set whose rows do not ascend takes the gathers.)
+        const __m256i outside = _mm256_or_si256(_mm256_cmpgt_epi32(di, _mm256_set1_epi32(7)),
+                                                _mm256_cmpgt_epi32(_mm256_setzero_si256(), di));
+        if (i0 + 8 <= in.n && _mm256_movemask_epi8(outside) == 0) {
             const double* base = r + 3 * static_cast<long>(i0);
             const __m512d a0 = _mm512_loadu_pd(base), a1 = _mm512_loadu_pd(base + 8),
                           a2 = _mm512_loadu_pd(base + 16);
