@@ -29,6 +29,17 @@ std::string error_of(const std::string& text) {
     return "";
 }
 
+/// The message of RecipeParams::update refusing `fields` from "here" (empty if it takes them).
+std::string update_error(const nlohmann::json& fields) {
+    protocol::RecipeParams p;
+    try {
+        p.update(fields, "here");
+    } catch (const protocol::RecipeError& e) {
+        return e.what();
+    }
+    return "";
+}
+
 } // namespace
 
 TEST(Recipe, EveryShippedStateParses) {
@@ -167,18 +178,9 @@ TEST(Parameters, PressureResetsKappaUnlessGiven) {
 }
 
 TEST(Parameters, RenumberIntervalIsANonNegativeInteger) {
-    auto error = [](nlohmann::json j) {
-        protocol::RecipeParams p;
-        try {
-            p.update(j, "here");
-        } catch (const protocol::RecipeError& e) {
-            return std::string(e.what());
-        }
-        return std::string();
-    };
     for (const nlohmann::json& bad :
          {nlohmann::json(-1), nlohmann::json(2.5), nlohmann::json("x")}) {
-        const std::string e = error({{"renumber_interval", bad}});
+        const std::string e = update_error({{"renumber_interval", bad}});
         EXPECT_NE(e.find("renumber_interval"), std::string::npos) << bad << ": " << e;
     }
     protocol::RecipeParams p;
@@ -427,24 +429,18 @@ TEST(Provenance, ReadsFormat1AndRemakesItBitForBit) {
 // checked as a whole; the monodisperse default writes no size key (files of earlier versions
 // compare equal), the bidisperse recipe writes them.
 TEST(Parameters, SizeDistributionIsCheckedAndNamed) {
-    auto bad = [](nlohmann::json j) {
-        protocol::RecipeParams p;
-        try {
-            p.update(j, "here");
-        } catch (const protocol::RecipeError& e) {
-            return std::string(e.what());
-        }
-        return std::string();
-    };
-    EXPECT_EQ(bad({{"size_dist", "bimodal"}}),
+    EXPECT_EQ(update_error({{"size_dist", "bimodal"}}),
               "here: field 'size_dist': 'bimodal' is not one of mono, bidisperse, uniform, "
               "gaussian, lognormal, file");
-    EXPECT_EQ(bad({{"size_ratio", 0.9}}), "here: field 'size_ratio': 0.9 is outside [1, 10]");
-    EXPECT_EQ(bad({{"size_fraction", 1.5}}), "here: field 'size_fraction': 1.5 is outside [0, 1]");
-    EXPECT_EQ(bad({{"size_dist", "gaussian"}, {"size_width", 0.4}}),
+    EXPECT_EQ(update_error({{"size_ratio", 0.9}}),
+              "here: field 'size_ratio': 0.9 is outside [1, 10]");
+    EXPECT_EQ(update_error({{"size_fraction", 1.5}}),
+              "here: field 'size_fraction': 1.5 is outside [0, 1]");
+    EXPECT_EQ(update_error({{"size_dist", "gaussian"}, {"size_width", 0.4}}),
               "here: field 'size_width': 0.4 is outside [0, 0.3] for gaussian");
-    EXPECT_EQ(bad({{"size_dist", "file"}}).rfind("here: field 'size_file': missing", 0), 0u);
-    EXPECT_EQ(bad({{"size_dist", "lognormal"}, {"size_width", 0.4}}), "");
+    EXPECT_EQ(update_error({{"size_dist", "file"}}).rfind("here: field 'size_file': missing", 0),
+              0u);
+    EXPECT_EQ(update_error({{"size_dist", "lognormal"}, {"size_width", 0.4}}), "");
     const nlohmann::json mono = protocol::load_recipe("A").params().to_json();
     EXPECT_FALSE(mono.contains("size_dist"));
     const protocol::RecipeParams bi = protocol::load_recipe("bidisperse").params();

@@ -16,6 +16,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <type_traits>
 #include <utility>
 
 namespace granpack::md {
@@ -117,13 +118,15 @@ void Engine::after_build() {
                   static_cast<int>(i));
     partition();
     if (opt_.threads > 1) assign_imports();
+    if (opt_.threads == 1) {
+        touching_[0].reserve(static_cast<int>(np));
+        return;
+    }
     for (std::size_t t = 0; t < touching_.size(); ++t) {
-        const int kb = list_.start[bounds_[t]], ke = list_.start[bounds_[t + 1]];
-        touching_[t].reserve(ke - kb);
-        if (opt_.threads > 1) {
-            touching_b_[t].reserve(ke - kb);
-            touching_imp_[t].reserve(static_cast<int>(imports_[t].nbr.size()));
-        }
+        const int* start = list_.start.data();
+        touching_[t].reserve(start[split_[t]] - start[bounds_[t]]);
+        touching_b_[t].reserve(start[bounds_[t + 1]] - start[split_[t]]);
+        touching_imp_[t].reserve(static_cast<int>(imports_[t].nbr.size()));
     }
 }
 
@@ -156,21 +159,24 @@ void Engine::partition() {
     };
     std::vector<double> extra(n, 0.0);
     place(extra);
-    std::vector<int> owner(n);
-    for (int t = 0; t < nt; ++t)
-        std::fill(owner.begin() + bounds_[t], owner.begin() + bounds_[t + 1], t);
+    const std::vector<int> owner = owners();
     for (std::size_t k = 0; k < list_.pairs(); ++k)
         if (owner[pair_row_[k]] != owner[list_.nbr[k]])
             extra[list_.nbr[k]] += active_[k] != 0 ? 11.0 : 1.5;
     place(extra);
 }
 
+std::vector<int> Engine::owners() const {
+    std::vector<int> owner(p_.size());
+    for (std::size_t t = 0; t + 1 < bounds_.size(); ++t)
+        std::fill(owner.begin() + bounds_[t], owner.begin() + bounds_[t + 1], static_cast<int>(t));
+    return owner;
+}
+
 void Engine::assign_imports() {
     const int n = static_cast<int>(p_.size());
     const int nt = std::max(1, opt_.threads);
-    std::vector<int> owner(n);
-    for (int t = 0; t < nt; ++t)
-        std::fill(owner.begin() + bounds_[t], owner.begin() + bounds_[t + 1], t);
+    const std::vector<int> owner = owners();
     imports_.assign(nt, {});
     foreign_.assign(nt, {});
     shared_runs_.assign(nt, {});
@@ -833,15 +839,14 @@ void Engine::run_threads(long steps) {
                 barrier.wait(); // bounds_ may have changed
             }
             if (stop) break; // every thread reads it after the same barrier
-            // Each thread zeroes its spheres' sums and its virial blocks, after the rebuild
-            // that may move them.
+            // Each thread zeroes its spheres' sums and its virial blocks (those that begin in its
+            // rows: a thread left without rows at n, a small packing, has none), after the
+            // rebuild that may move them.
             const int a = bounds_[t], b = bounds_[t + 1], c = split_[t];
             std::fill(force_.begin() + a, force_.begin() + b, Vec3::Zero());
             std::fill(torque_.begin() + a, torque_.begin() + b, Vec3::Zero());
-            // (A thread left without rows, a small packing, zeroes nothing: its empty range at
-            // n would name the last thread's block.)
-            for (int blk = a / kVirialBlock; a < b && blk < (b + kVirialBlock - 1) / kVirialBlock;
-                 ++blk)
+            for (int blk = (a + kVirialBlock - 1) / kVirialBlock;
+                 blk < (b + kVirialBlock - 1) / kVirialBlock; ++blk)
                 virial_blocks_[blk].setZero();
             prefetch_foreign(t);
             // The rows' second part first: the foreign lines that the first part's rows and the
@@ -852,15 +857,16 @@ void Engine::run_threads(long steps) {
             find_touching(all, list_.start[c], list_.start[b], touching_b_[t]);
             find_touching(all, list_.start[a], list_.start[c], touching_[t]);
             find_touching(imp, 0, static_cast<int>(im.nbr.size()), touching_imp_[t]);
-            if (law_.mu > 0.0) {
-                contact_pass<true, true>(imp, touching_imp_[t], b);
-                contact_pass<false, true>(all, touching_[t], b);
-                contact_pass<false, true>(all, touching_b_[t], b);
-            } else {
-                contact_pass<true, false>(imp, touching_imp_[t], b);
-                contact_pass<false, false>(all, touching_[t], b);
-                contact_pass<false, false>(all, touching_b_[t], b);
-            }
+            auto passes = [&](auto friction) { // imported pairs first, then the rows in order
+                constexpr bool F = decltype(friction)::value;
+                contact_pass<true, F>(imp, touching_imp_[t], b);
+                contact_pass<false, F>(all, touching_[t], b);
+                contact_pass<false, F>(all, touching_b_[t], b);
+            };
+            if (law_.mu > 0.0)
+                passes(std::true_type{});
+            else
+                passes(std::false_type{});
             barrier.wait();
             prefetch_shared_for_write(t, false);
             KineticLink& mine = chain[t];

@@ -125,6 +125,8 @@ class Engine {
     void run_threads(long steps);
     /// Per-thread ranges of rows (bounds_): equal work, the imported pairs counted.
     void partition();
+    /// The thread of each sphere under bounds_.
+    std::vector<int> owners() const;
     /// Each thread's imported pairs, the spheres it reads of other threads (foreign_) and
     /// its spheres that other threads read (shared_runs_), threads > 1.
     void assign_imports();
