@@ -178,11 +178,9 @@ void Engine::assign_imports() {
     const int nt = std::max(1, opt_.threads);
     const std::vector<int> owner = owners();
     imports_.assign(nt, {});
-    foreign_.assign(nt, {});
     shared_runs_.assign(nt, {});
     split_.assign(nt, 0);
     std::vector<char> read_by_other(n, 0); // some other thread reads the sphere
-    std::vector<char> seen(n);
     for (int t = 0; t < nt; ++t) {
         // Its imported pairs: rows of lower threads, j its own, in list order.
         Imports& im = imports_[t];
@@ -194,23 +192,11 @@ void Engine::assign_imports() {
                 im.hist.push_back(list_.hist[k]);
             }
         // The spheres it reads of other threads: its rows' j of higher threads, its imported
-        // pairs' i, one per 64 bytes of the arrays (24 a sphere; about one per cache line of
-        // r, v and omega alike).
-        std::fill(seen.begin(), seen.end(), 0);
+        // pairs' i.
         for (int k = list_.start[bounds_[t]]; k < list_.start[bounds_[t + 1]]; ++k)
-            if (owner[list_.nbr[k]] != t) seen[list_.nbr[k]] = 1;
+            if (owner[list_.nbr[k]] != t) read_by_other[list_.nbr[k]] = 1;
         for (const int i : im.row)
-            seen[i] = 1;
-        long last_line = -1;
-        for (int j = 0; j < n; ++j) {
-            if (!seen[j]) continue;
-            read_by_other[j] = 1;
-            const long line = static_cast<long>(j) * 24 / 64;
-            if (line != last_line) {
-                foreign_[t].push_back(j);
-                last_line = line;
-            }
-        }
+            read_by_other[i] = 1;
         // The split of its rows: the middle block boundary (touching_b_ is found first).
         const int a = bounds_[t], b = bounds_[t + 1];
         split_[t] = std::min(b, a + (b - a) / 2 / kVirialBlock * kVirialBlock);
@@ -469,25 +455,6 @@ inline void prefetch_write(const void* p) {
 }
 
 } // namespace
-
-void Engine::prefetch_foreign(int t) const {
-    // The other threads' spheres that thread t's pairs read were written by their owners in the
-    // last kick and drift: each is a cache line to fetch from another core. Asked for all at
-    // once, before the pass that first reads them, the fetches overlap instead of waiting one
-    // by one in the pass (bench iso-compress, two threads: docs/PERFORMANCE.md).
-#if defined(__x86_64__)
-    const Vec3* r = p_.r.data();
-    const Vec3* v = p_.v.data();
-    const Vec3* w = p_.omega.data();
-    for (const int j : foreign_[t]) {
-        _mm_prefetch(reinterpret_cast<const char*>(r + j), _MM_HINT_T0);
-        _mm_prefetch(reinterpret_cast<const char*>(v + j), _MM_HINT_T0);
-        _mm_prefetch(reinterpret_cast<const char*>(w + j), _MM_HINT_T0);
-    }
-#else
-    (void)t;
-#endif
-}
 
 void Engine::prefetch_shared_for_write(int t, bool positions) const {
     // Thread t's spheres that other threads read in their pair passes: their lines of r, v
@@ -848,9 +815,9 @@ void Engine::run_threads(long steps) {
             for (int blk = (a + kVirialBlock - 1) / kVirialBlock;
                  blk < (b + kVirialBlock - 1) / kVirialBlock; ++blk)
                 virial_blocks_[blk].setZero();
-            prefetch_foreign(t);
-            // The rows' second part first: the foreign lines that the first part's rows and the
-            // imported pairs read arrive meanwhile.
+            // The rows' second part first: 1.5 % faster on two threads than in order (bench
+            // iso-compress, docs/PERFORMANCE.md); the rows that read the other threads' spheres
+            // lie at both ends of a renumbered range.
             const PairSet all = list_pairs();
             Imports& im = imports_[t];
             const PairSet imp{im.nbr.data(), im.row.data(), im.active.data(), im.hist.data()};

@@ -127,11 +127,9 @@ class Engine {
     void partition();
     /// The thread of each sphere under bounds_.
     std::vector<int> owners() const;
-    /// Each thread's imported pairs, the spheres it reads of other threads (foreign_) and
-    /// its spheres that other threads read (shared_runs_), threads > 1.
+    /// Each thread's imported pairs and its spheres that other threads read (shared_runs_),
+    /// threads > 1.
     void assign_imports();
-    /// Asks for the cache lines of foreign_[t] (positions, velocities, spins) at once.
-    void prefetch_foreign(int t) const;
     /// Asks for writing the lines of thread t's spheres that other threads read (shared_runs_):
     /// r and v before the drift (positions), v and omega before the kick.
     void prefetch_shared_for_write(int t, bool positions) const;
@@ -201,9 +199,6 @@ class Engine {
         std::vector<contact::History> hist; ///< the copy of list_.hist
     };
     std::vector<Imports> imports_; ///< per thread (threads > 1)
-    /// Per thread: the other threads' spheres it reads, one per cache line of r (and of v and
-    /// omega, at the same offsets), ascending (prefetch_foreign()).
-    std::vector<std::vector<int>> foreign_;
     /// Per thread: the runs of its spheres that other threads read.
     std::vector<std::vector<std::pair<int, int>>> shared_runs_;
     std::vector<Vec3> vmid_; ///< per sphere: mid-step velocity (threads > 1)
@@ -223,8 +218,8 @@ class Engine {
     /// rebuilds therefore happen at exactly the steps they did with the exact test every step.
     std::vector<double> disp_bound_;
     /// Per thread: the touching pairs of its rows in two parts, [bounds_[t], split_[t]) and
-    /// [split_[t], bounds_[t + 1]) (the second found first: prefetch_foreign()'s lines arrive
-    /// meanwhile), and of its imported pairs.
+    /// [split_[t], bounds_[t + 1]) (the second found first: run_threads()), and of its imported
+    /// pairs.
     std::vector<Touching> touching_, touching_b_, touching_imp_;
     std::vector<int> split_;
     std::vector<int> bounds_; ///< per-thread ranges of i, block aligned
