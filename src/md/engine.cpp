@@ -110,7 +110,8 @@ Engine::PairSet Engine::list_pairs() {
 
 void Engine::after_build() {
     // Every sphere is where the list was built: no displacement since (rebuild_due).
-    std::fill(disp_bound_.begin(), disp_bound_.end(), 0.0);
+    for (Bound& b : disp_bound_)
+        b.value = 0.0;
     const std::size_t np = list_.pairs();
     pair_row_.resize(np);
     for (std::size_t i = 0; i + 1 < list_.start.size(); ++i)
@@ -543,7 +544,7 @@ bool Engine::rebuild_due(int t, int i0, int i1, const Vec3& ratio, double vmax2)
     // scaled positions move by dt v / L, and the new cell measures them), so |D| grows at most
     // to max(ratio) (|D| + dt |v|). The relative and absolute margins cover the round-off of
     // the positions' scaling (~1e-15 a a step) and of this bound; a NaN goes to the exact test.
-    double& bound = disp_bound_[t];
+    double& bound = disp_bound_[t].value;
     const double stretch = std::max({ratio[0], ratio[1], ratio[2]});
     bound = stretch * (bound + dt_ * std::sqrt(vmax2)) * (1.0 + 1e-10) + 1e-13;
     if (bound <= list_.allowed_displacement(p_.cell, p_.size())) return false;
@@ -671,7 +672,7 @@ void Engine::run(long steps) {
         run_threads(steps);
         return;
     }
-    disp_bound_.assign(1, std::numeric_limits<double>::infinity());
+    disp_bound_.assign(1, Bound{std::numeric_limits<double>::infinity()});
     for (long s = 0; s < steps; ++s)
         step_one();
 }
@@ -733,10 +734,12 @@ class SpinBarrier {
     alignas(64) std::atomic<long> generation_{0};
 };
 
-/// One link of the chain of m v v^T partial sums in run_threads(): thread t's sum over the
-/// spheres of threads 0..t, and the step it belongs to. A cache line (two) of its own.
+/// One link of the chain of partial sums in run_threads(): thread t's m v v^T over the spheres
+/// of threads 0..t and its virial over their blocks, and the step they belong to. Cache lines
+/// of its own.
 struct alignas(64) KineticLink {
     Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
+    Eigen::Matrix3d virial = Eigen::Matrix3d::Zero();
     std::atomic<long> step{-1};
 };
 
@@ -753,7 +756,8 @@ void Engine::run_threads(long steps) {
     // its own rows (bounds_) and runs the pair passes of those rows and of its imported pairs,
     // summing its spheres' forces whole (engine.hpp). m v v^T is a chain: thread 0 kicks its
     // spheres summing from zero; thread t > 0 kicks its spheres, waits for thread t - 1's sum and
-    // adds its spheres' terms to it; the last thread sums the virial blocks and updates the cell.
+    // adds its spheres' terms to it; the virial blocks are summed along the same chain; the last
+    // thread updates the cell.
     // Every floating-point operation is the one of step_one(), in the same order: the same bits
     // for any thread count. Three barriers per step: after the drift (the rebuild decision; the
     // positions complete), after the pair passes (no thread reads the velocities any more), after
@@ -762,7 +766,7 @@ void Engine::run_threads(long steps) {
     const int nt = opt_.threads;
     over_.assign(nt, 0);
     vmid_.resize(p_.size());
-    disp_bound_.assign(nt, std::numeric_limits<double>::infinity());
+    disp_bound_.assign(nt, Bound{std::numeric_limits<double>::infinity()});
     const auto chain = std::make_unique<KineticLink[]>(nt);
     SpinBarrier barrier(nt);
     const Cell cell_before = p_.cell; // restored if the team is short (below)
@@ -812,8 +816,9 @@ void Engine::run_threads(long steps) {
             const int a = bounds_[t], b = bounds_[t + 1], c = split_[t];
             std::fill(force_.begin() + a, force_.begin() + b, Vec3::Zero());
             std::fill(torque_.begin() + a, torque_.begin() + b, Vec3::Zero());
-            for (int blk = (a + kVirialBlock - 1) / kVirialBlock;
-                 blk < (b + kVirialBlock - 1) / kVirialBlock; ++blk)
+            const int blk0 = (a + kVirialBlock - 1) / kVirialBlock;
+            const int blk1 = (b + kVirialBlock - 1) / kVirialBlock;
+            for (int blk = blk0; blk < blk1; ++blk)
                 virial_blocks_[blk].setZero();
             // The rows' second part first: 1.5 % faster on two threads than in order (bench
             // iso-compress, docs/PERFORMANCE.md); the rows that read the other threads' spheres
@@ -837,21 +842,29 @@ void Engine::run_threads(long steps) {
             barrier.wait();
             prefetch_shared_for_write(t, false);
             KineticLink& mine = chain[t];
+            // The virial goes down the chain too, each thread adding its own blocks (the sum
+            // of the blocks in order from zero, as compute_forces() adds them).
+            auto add_blocks = [&](Eigen::Matrix3d& W) {
+                for (int blk = blk0; blk < blk1; ++blk)
+                    W += virial_blocks_[blk];
+            };
             if (t == 0) {
                 mine.sum.setZero();
                 kick(a, b, mine.sum);
+                mine.virial.setZero();
+                add_blocks(mine.virial);
             } else {
                 kick_store(a, b);
                 const KineticLink& lower = chain[t - 1];
                 wait_for(lower, s, barrier.limit());
                 mine.sum = lower.sum;
                 kinetic_sum(a, b, mine.sum);
+                mine.virial = lower.virial;
+                add_blocks(mine.virial);
             }
             mine.step.store(s, std::memory_order_release);
             if (t == nt - 1) {
-                virial_.setZero();
-                for (const auto& blk : virial_blocks_)
-                    virial_ += blk;
+                virial_ = mine.virial;
                 finish_step(mine.sum);
                 if (s + 1 < steps) ratio = drift_cell();
             }

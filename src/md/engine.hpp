@@ -216,7 +216,10 @@ class Engine {
     /// times dt and by the cell's stretch, plus margins far above round-off; while it is below
     /// the allowed displacement no sphere can be over it and the exact test is skipped. The
     /// rebuilds therefore happen at exactly the steps they did with the exact test every step.
-    std::vector<double> disp_bound_;
+    struct alignas(64) Bound { ///< a cache line per thread: each writes its own every step
+        double value = 0.0;
+    };
+    std::vector<Bound> disp_bound_;
     /// Per thread: the touching pairs of its rows in two parts, [bounds_[t], split_[t]) and
     /// [split_[t], bounds_[t + 1]) (the second found first: run_threads()), and of its imported
     /// pairs.
