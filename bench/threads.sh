@@ -8,6 +8,8 @@
 # run began and ended at a close placement (both round trips below CLOSE_NS, 200 by default) and
 # of those at a far one (both at or above it).
 #
+# Usage: [CLOSE_NS=200] bench/threads.sh [GRANPACK_BINARY] [RUNS] [BENCH_OMP_REGION_BINARY]
+#   defaults: build/granpack, 3 pairs, the bench_omp_region next to the binary's build.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 gp="${1:-$here/../build/granpack}"
