@@ -110,19 +110,19 @@ Engine::PairSet Engine::list_pairs() {
 
 void Engine::after_build() {
     // Every sphere is where the list was built: no displacement since (rebuild_due).
-    for (Bound& b : disp_bound_)
-        b.value = 0.0;
+    for (PerThread& pt : per_thread_)
+        pt.disp_bound = 0.0;
     const std::size_t np = list_.pairs();
     pair_row_.resize(np);
     for (std::size_t i = 0; i + 1 < list_.start.size(); ++i)
         std::fill(pair_row_.begin() + list_.start[i], pair_row_.begin() + list_.start[i + 1],
                   static_cast<int>(i));
     partition();
-    if (opt_.threads > 1) assign_imports();
     if (opt_.threads == 1) {
         touching_[0].reserve(static_cast<int>(np));
         return;
     }
+    assign_imports();
     for (std::size_t t = 0; t < touching_.size(); ++t) {
         const int* start = list_.start.data();
         touching_[t].reserve(start[split_[t]] - start[bounds_[t]]);
@@ -137,9 +137,9 @@ void Engine::partition() {
     // and the contact law if it touched at the last evaluation (active_): in relative units of
     // the dense benchmark's phase timers (docs/PERFORMANCE.md, session 15), 1 and 9 for a row's
     // own pair, 1.5 and 9.5 for an imported one (its i is farther in memory; 1 and 8-9 when the
-    // two cores are close, 1.8 and 11 when far). Which pairs a thread
-    // imports depends on the boundaries: they are set once without imports, then again with
-    // each pair that crosses one of those boundaries counted at its j as well.
+    // two cores are close, 1.8 and 11 when far). Which pairs a thread imports depends on the
+    // boundaries: they are set once without imports, then again with each pair that crosses one
+    // of those boundaries counted at its j as well.
     const int nt = std::max(1, opt_.threads);
     const int n = static_cast<int>(p_.size());
     bounds_.assign(nt + 1, n);
@@ -487,8 +487,12 @@ void Engine::compute_forces() {
     else
         contact_pass<false, false>(all, touching_[0], n);
     virial_.setZero();
-    for (const auto& b : virial_blocks_)
-        virial_ += b;
+    add_virial_blocks(0, static_cast<int>(virial_blocks_.size()), virial_);
+}
+
+void Engine::add_virial_blocks(int b0, int b1, Eigen::Matrix3d& W) const {
+    for (int b = b0; b < b1; ++b)
+        W += virial_blocks_[b];
 }
 
 Vec3 Engine::drift_cell() {
@@ -544,7 +548,7 @@ bool Engine::rebuild_due(int t, int i0, int i1, const Vec3& ratio, double vmax2)
     // scaled positions move by dt v / L, and the new cell measures them), so |D| grows at most
     // to max(ratio) (|D| + dt |v|). The relative and absolute margins cover the round-off of
     // the positions' scaling (~1e-15 a a step) and of this bound; a NaN goes to the exact test.
-    double& bound = disp_bound_[t].value;
+    double& bound = per_thread_[t].disp_bound;
     const double stretch = std::max({ratio[0], ratio[1], ratio[2]});
     bound = stretch * (bound + dt_ * std::sqrt(vmax2)) * (1.0 + 1e-10) + 1e-13;
     if (bound <= list_.allowed_displacement(p_.cell, p_.size())) return false;
@@ -672,7 +676,7 @@ void Engine::run(long steps) {
         run_threads(steps);
         return;
     }
-    disp_bound_.assign(1, Bound{std::numeric_limits<double>::infinity()});
+    per_thread_.assign(1, PerThread{std::numeric_limits<double>::infinity()});
     for (long s = 0; s < steps; ++s)
         step_one();
 }
@@ -764,9 +768,8 @@ void Engine::run_threads(long steps) {
     // the cell; one more after a list rebuild.
     if (steps <= 0) return;
     const int nt = opt_.threads;
-    over_.assign(nt, 0);
     vmid_.resize(p_.size());
-    disp_bound_.assign(nt, Bound{std::numeric_limits<double>::infinity()});
+    per_thread_.assign(nt, PerThread{std::numeric_limits<double>::infinity()});
     const auto chain = std::make_unique<KineticLink[]>(nt);
     SpinBarrier barrier(nt);
     const Cell cell_before = p_.cell; // restored if the team is short (below)
@@ -794,10 +797,11 @@ void Engine::run_threads(long steps) {
                 const int a = bounds_[t], b = bounds_[t + 1];
                 prefetch_shared_for_write(t, true);
                 const double vmax2 = drift(a, b, ratio);
-                over_[t] = rebuild_due(t, a, b, ratio, vmax2);
+                per_thread_[t].rebuild = rebuild_due(t, a, b, ratio, vmax2);
             }
             barrier.wait();
-            if (std::any_of(over_.begin(), over_.end(), [](char c) { return c != 0; })) {
+            if (std::any_of(per_thread_.begin(), per_thread_.end(),
+                            [](const PerThread& pt) { return pt.rebuild; })) {
                 if (t == 0) {
                     try {
                         list_.build(p_.cell, p_.r, p_.R, opt_.skin, &active_);
@@ -825,7 +829,7 @@ void Engine::run_threads(long steps) {
             // lie at both ends of a renumbered range.
             const PairSet all = list_pairs();
             Imports& im = imports_[t];
-            const PairSet imp{im.nbr.data(), im.row.data(), im.active.data(), im.hist.data()};
+            const PairSet imp = im.pairs();
             find_touching(all, list_.start[c], list_.start[b], touching_b_[t]);
             find_touching(all, list_.start[a], list_.start[c], touching_[t]);
             find_touching(imp, 0, static_cast<int>(im.nbr.size()), touching_imp_[t]);
@@ -842,17 +846,12 @@ void Engine::run_threads(long steps) {
             barrier.wait();
             prefetch_shared_for_write(t, false);
             KineticLink& mine = chain[t];
-            // The virial goes down the chain too, each thread adding its own blocks (the sum
-            // of the blocks in order from zero, as compute_forces() adds them).
-            auto add_blocks = [&](Eigen::Matrix3d& W) {
-                for (int blk = blk0; blk < blk1; ++blk)
-                    W += virial_blocks_[blk];
-            };
+            // The virial goes down the chain too, each thread adding its own blocks.
             if (t == 0) {
                 mine.sum.setZero();
                 kick(a, b, mine.sum);
                 mine.virial.setZero();
-                add_blocks(mine.virial);
+                add_virial_blocks(blk0, blk1, mine.virial);
             } else {
                 kick_store(a, b);
                 const KineticLink& lower = chain[t - 1];
@@ -860,7 +859,7 @@ void Engine::run_threads(long steps) {
                 mine.sum = lower.sum;
                 kinetic_sum(a, b, mine.sum);
                 mine.virial = lower.virial;
-                add_blocks(mine.virial);
+                add_virial_blocks(blk0, blk1, mine.virial);
             }
             mine.step.store(s, std::memory_order_release);
             if (t == nt - 1) {

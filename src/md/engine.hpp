@@ -94,7 +94,7 @@ class Engine {
     /// Returns the largest |v|^2 of the moving spheres it drifted (the v it moved them by).
     double drift(int i0, int i1, const Vec3& ratio);
     /// Whether the list needs a rebuild for spheres [i0, i1) after a drift by `ratio` with
-    /// speeds up to sqrt(vmax2): thread t's bound on their displacement (disp_bound_) decides
+    /// speeds up to sqrt(vmax2): thread t's bound on their displacement (PerThread) decides
     /// when it can, the list's own test (VerletList::needs_rebuild) when it cannot.
     bool rebuild_due(int t, int i0, int i1, const Vec3& ratio, double vmax2);
     /// Spheres [i0, i1): v += dt F / m, omega += dt Q / I; adds their m v v^T to mvv.
@@ -197,6 +197,7 @@ class Engine {
         std::vector<int> nbr, row;          ///< j and i of each imported pair, in list order
         std::vector<unsigned char> active;  ///< the copy of active_
         std::vector<contact::History> hist; ///< the copy of list_.hist
+        PairSet pairs() { return {nbr.data(), row.data(), active.data(), hist.data()}; }
     };
     std::vector<Imports> imports_; ///< per thread (threads > 1)
     /// Per thread: the runs of its spheres that other threads read.
@@ -209,17 +210,19 @@ class Engine {
     std::vector<unsigned char> active_;
     static constexpr unsigned char kLive = 1, kLazy = 2;
     std::vector<int> pair_row_; ///< per listed pair: its i
-    std::vector<char> over_;    ///< per thread: its spheres need a rebuild
-    /// Per thread: an upper bound on its spheres' displacements since the list was built, as
+    /// What each thread writes every step about its spheres, a cache line per thread.
+    /// disp_bound: an upper bound on their displacements since the list was built, as
     /// VerletList::needs_rebuild measures them (0 after a build, infinite at the start of run():
     /// positions may have been changed between runs). Each step it grows by the largest speed
     /// times dt and by the cell's stretch, plus margins far above round-off; while it is below
     /// the allowed displacement no sphere can be over it and the exact test is skipped. The
     /// rebuilds therefore happen at exactly the steps they did with the exact test every step.
-    struct alignas(64) Bound { ///< a cache line per thread: each writes its own every step
-        double value = 0.0;
+    /// rebuild: this step's verdict (rebuild_due), which every thread reads after the drift.
+    struct alignas(64) PerThread {
+        double disp_bound = 0.0;
+        bool rebuild = false;
     };
-    std::vector<Bound> disp_bound_;
+    std::vector<PerThread> per_thread_;
     /// Per thread: the touching pairs of its rows in two parts, [bounds_[t], split_[t]) and
     /// [split_[t], bounds_[t + 1]) (the second found first: run_threads()), and of its imported
     /// pairs.
@@ -230,6 +233,9 @@ class Engine {
     /// in order: the same bits for any thread partition aligned to blocks.
     static constexpr int kVirialBlock = 64;
     std::vector<Eigen::Matrix3d> virial_blocks_;
+    /// W += blocks [b0, b1) in order: compute_forces() sums them all from zero, run_threads()
+    /// each thread's along its chain, the same additions.
+    void add_virial_blocks(int b0, int b1, Eigen::Matrix3d& W) const;
     Eigen::Matrix3d virial_ = Eigen::Matrix3d::Zero();
     /// Per sphere (radii are fixed for the Engine's life): dt/m, dt/I and m (Packing::mass).
     std::vector<double> dt_over_m_, dt_over_I_, mass_;
