@@ -12,7 +12,7 @@ if(TARGET granpack)
                          ENVIRONMENT "OMP_NUM_THREADS=1")
   endforeach()
   if(TARGET granpack_python)
-    foreach(t test_module test_example)
+    foreach(t test_module test_example test_prepare)
       string(REPLACE "test_" "python_" name ${t})
       add_test(NAME ${name}
                COMMAND ${GRANPACK_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/${t}.py

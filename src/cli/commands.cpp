@@ -218,14 +218,13 @@ int run_prepare() {
         throw UsageError("--out: '" + a.out +
                          "' is the input given by --from; refusing to "
                          "overwrite it");
-    PrepareOptions po;
+    protocol::PrepareOptions po;
     po.from = a.from;
     po.checkpoint_s = a.checkpoint_s;
     po.fresh = a.fresh;
-    po.quiet = a.quiet;
     const auto t0 = std::chrono::steady_clock::now();
     const std::uint64_t steps0 = 0;
-    Packing p = prepare_to_file(recipe, params, a.out, po);
+    Packing p = prepare_to_file(recipe, params, a.out, po, {.quiet = a.quiet});
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     fmt::print("prepared {} -> {}: {} MD steps, {:.1f} tau in all, wall {}\n", recipe.name, a.out,

@@ -100,14 +100,8 @@ std::vector<std::string> with_cycles(const std::vector<std::string>& states) {
 
 study::SampleWork sample_work(bool rigidity, bool treatment_II, int threads) {
     study::SampleWork work;
-    work.prepare = [](const protocol::Recipe& rec, const protocol::RecipeParams& par,
-                      const study::Sample& s, const std::string& from, bool shared_screen) {
-        PrepareOptions po;
-        po.label = s.label;
-        po.shared_screen = shared_screen;
-        po.replace_stale = true;
-        po.from = from;
-        return prepare_to_file(rec, par, s.file, po);
+    work.display = [](bool shared_screen) {
+        return display_hooks({.shared_screen = shared_screen});
     };
     work.analyze = [rigidity, treatment_II, threads](const Packing& p) {
         analysis::Options ao;

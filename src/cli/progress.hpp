@@ -14,6 +14,9 @@ class ProgressLine {
     /// On a terminal the line is redrawn in place (at most 5 times a second); otherwise, or
     /// with `lines` (several progress sources on one screen), a whole line every interval_s.
     explicit ProgressLine(double interval_s = 10.0, bool lines = false);
+    ~ProgressLine() { finish(); }
+    ProgressLine(const ProgressLine&) = delete;
+    ProgressLine& operator=(const ProgressLine&) = delete;
     void operator()(const protocol::Progress& p);
     void finish();
 

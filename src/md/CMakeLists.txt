@@ -1,4 +1,4 @@
-add_library(granpack_md STATIC engine.cpp equilibrium.cpp health.cpp touching_avx512.cpp
+add_library(granpack_md STATIC engine.cpp equilibrium.cpp health.cpp relax.cpp touching_avx512.cpp
                               integrate_avx512.cpp)
 # The vector pass 1, drift and kick get AVX-512 for their own files only (the Engine calls them
 # when the CPU has it).

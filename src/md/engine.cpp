@@ -1,5 +1,7 @@
 #include "md/engine.hpp"
 
+#include "md/equilibrium.hpp"
+
 #include "md/integrate.hpp"
 #include "md/touching.hpp"
 
@@ -61,6 +63,10 @@ Engine::Engine(Packing& p, const Options& o, Modes modes)
     for (std::size_t i = 0; i < n; ++i)
         mass += p.mass(i);
     cell_mass_ = o.cell_mass > 0.0 ? o.cell_mass : o.cell_mass_factor * mass;
+    for (auto& a : axes_)
+        a = o.stress_control ? AxisControl{AxisControl::Kind::stress, p.pressure_target}
+                             : AxisControl{};
+    cell_moves_ = o.stress_control;
     mono_ = n > 0 && std::all_of(p.R.begin(), p.R.end(), [&](double x) { return x == p.R[0]; });
     if (mono_) {
         mono_meff_ = 0.5 * p.mass(0);
@@ -88,6 +94,28 @@ Engine::Engine(Packing& p, const Options& o, Modes modes)
     for (std::size_t k = 0; k < list_.pairs(); ++k)
         active_[k] = list_.hist[k].h != 0.0 ? kLive : 0;
     after_build();
+}
+
+Engine::~Engine() = default;
+
+std::unique_ptr<Dynamics> make_dynamics(Packing& p, const Options& o, Modes modes) {
+    return std::make_unique<Engine>(p, o, std::move(modes));
+}
+
+void Engine::set_axis(int a, const AxisControl& c) {
+    if (a < 0 || a > 2) throw std::invalid_argument("Engine::set_axis: axis must be 0, 1 or 2");
+    if (!std::isfinite(c.value))
+        throw std::invalid_argument("Engine::set_axis: the target must be finite");
+    axes_[static_cast<std::size_t>(a)] = c;
+    if (c.kind == AxisControl::Kind::strain_rate) p_.cell.Ldot[a] = c.value * p_.cell.L[a];
+    if (c.kind == AxisControl::Kind::fixed) p_.cell.Ldot[a] = 0.0;
+    cell_moves_ = std::any_of(axes_.begin(), axes_.end(), [](const AxisControl& x) {
+        return x.kind != AxisControl::Kind::fixed;
+    });
+}
+
+double Engine::kinetic_energy() const {
+    return kinetic_energy_per_particle(p_);
 }
 
 void Engine::freeze(std::size_t i) {
@@ -498,7 +526,7 @@ void Engine::add_virial_blocks(int b0, int b1, Eigen::Matrix3d& W) const {
 Vec3 Engine::drift_cell() {
     // L += dt L'; the spheres' positions and velocities scale with the cell (drift()).
     Vec3 ratio(1.0, 1.0, 1.0);
-    if (opt_.stress_control) {
+    if (cell_moves_) {
         Cell& cell = p_.cell;
         const Vec3 Lnew = cell.L + dt_ * cell.Ldot;
         ratio = Lnew.cwiseQuotient(cell.L);
@@ -655,14 +683,19 @@ void Engine::finish_step(const Eigen::Matrix3d& mvv) {
     Cell& cell = p_.cell;
     const double volume = cell.volume();
     stress_ = contact::make_stress(mvv, virial_, volume);
-    if (opt_.stress_control) {
+    if (cell_moves_) {
         const Eigen::Matrix3d sigma = stress_.total();
         for (int a = 0; a < 3; ++a) {
-            const double acc =
-                volume / (cell_mass_ * cell.L[a]) * (sigma(a, a) - p_.pressure_target);
-            double ld = cell.Ldot[a] + dt_ * acc;
-            const double cap = opt_.I_max * cell.L[a];
-            ld = std::clamp(ld, -cap, cap);
+            const AxisControl& c = axes_[static_cast<std::size_t>(a)];
+            double ld = 0.0;
+            if (c.kind == AxisControl::Kind::stress) {
+                const double acc = volume / (cell_mass_ * cell.L[a]) * (sigma(a, a) - c.value);
+                ld = cell.Ldot[a] + dt_ * acc;
+                const double cap = opt_.I_max * cell.L[a];
+                ld = std::clamp(ld, -cap, cap);
+            } else if (c.kind == AxisControl::Kind::strain_rate) {
+                ld = c.value * cell.L[a];
+            }
             cell.Ldot[a] = ld;
             max_rate_ = std::max(max_rate_, std::abs(ld / cell.L[a]));
         }

@@ -5,44 +5,16 @@
 #include "contact/lanes.hpp"
 #include "contact/stress.hpp"
 #include "geometry/packing.hpp"
+#include "md/dynamics.hpp"
 #include "neighbor/verlet.hpp"
 
+#include <array>
 #include <limits>
 #include <span>
 #include <utility>
 #include <vector>
 
 namespace granpack::md {
-
-/// The engine reports its stress through the one stress routine of contact/.
-using contact::Stress;
-
-/// How the dynamics runs. Reduced units: a = m = P = 1, tau = sqrt(m/(a P)).
-struct Options {
-    double dt = 0.0;               ///< time step, tau; 0: derived from the contact stiffness
-    double dt_factor = 0.1;        ///< dt = dt_factor sqrt(m / K_N(N = P a^2)), see time_step()
-    bool stress_control = true;    ///< false: fixed cell
-    double cell_mass = 0.0;        ///< M of the cell equation; 0: cell_mass_factor x total mass
-    double cell_mass_factor = 1.0; ///< recipes pass parameters.def's (0.3)
-    double I_max = std::numeric_limits<double>::infinity(); ///< cap on |L_a'/L_a| tau
-    double skin = 0.1;                                      ///< Verlet skin, a
-    int threads = 1;                                        ///< OpenMP threads of the force loop
-};
-
-/// Special modes of a run, fixed when the Engine is made; the default is none of them.
-struct Modes {
-    /// Per sphere, 1 for a sphere that does not move (empty: every sphere moves). Contacts
-    /// between two frozen spheres are not evaluated; their histories stay as they were.
-    /// Engine::freeze adds spheres to it during the run (treatment II: a rattler at rest
-    /// becomes a support for the others).
-    std::vector<char> frozen;
-    /// Constant extra force on each sphere, P a^2 (empty: none; treatment II pushes rattlers).
-    std::vector<Vec3> external_force;
-    /// Only pairs that carry a contact history (touching at the last step, or listed in
-    /// Packing::contacts when the Engine was made) interact: a contact that opens is gone for
-    /// good and no new one forms (the divalent stability test of the paper's appendix D).
-    bool no_new_contacts = false;
-};
 
 /// dt = factor sqrt(m_min / K_N) where K_N is the Hertz stiffness of a contact carrying the
 /// typical force P a^2 (N = 1 in reduced units). The period of that contact's oscillation is
@@ -60,32 +32,32 @@ double time_step(const Packing& p, double factor);
 /// tangential spring increment K_T du_T and the viscous force use the displacement the
 /// spheres actually made. The state (r, v, omega at half steps, L, L', contact history) is
 /// all a Packing holds, so a run resumed from a file repeats the uninterrupted one bit for bit.
-class Engine {
+class Engine final : public Dynamics {
   public:
     /// `modes` (frozen spheres, external forces, no new contacts) hold for the Engine's life;
     /// their per-sphere vectors must be empty or of size p.size().
     Engine(Packing& p, const Options& o, Modes modes = {});
+    ~Engine() override; // out of line: the vtable and every destructor in engine.cpp
 
-    /// One time step: drift positions and cell, evaluate contact forces, kick velocities and
-    /// the cell.
-    void step() { run(1); }
-    /// `steps` time steps. With threads > 1 they run in one parallel region.
-    void run(long steps);
+    /// `steps` time steps, each: drift positions and cell, evaluate contact forces, kick
+    /// velocities and the cell. With threads > 1 they run in one parallel region.
+    void run(long steps) override;
 
-    double dt() const { return dt_; }
-    /// Stress of the last step: kinetic (mid-step velocities) + contact (viscous included).
-    const Stress& last_stress() const { return stress_; }
-    /// Largest |L_a'/L_a| seen so far, 1/tau.
-    double max_strain_rate() const { return max_rate_; }
+    double dt() const override { return dt_; }
+    const Stress& last_stress() const override { return stress_; }
+    double kinetic_energy() const override;
+    double max_strain_rate() const override { return max_rate_; }
     /// Copy the list's histories of touching pairs into Packing::contacts.
-    void sync_contacts();
+    void sync_contacts() override;
     const VerletList& neighbours() const { return list_; }
-    /// Net total force and torque on each sphere at the last evaluation.
-    std::span<const Vec3> force() const { return {force_.data(), p_.size()}; }
+    std::span<const Vec3> force() const override { return {force_.data(), p_.size()}; }
+    std::span<const Vec3> torque() const override { return {torque_.data(), p_.size()}; }
+    void set_axis(int a, const AxisControl& c) override;
+    const AxisControl& axis(int a) const override { return axes_[static_cast<std::size_t>(a)]; }
 
-    const Modes& modes() const { return modes_; }
+    const Modes& modes() const override { return modes_; }
     /// From the next step on, sphere i does not move (its velocities are zeroed at the kick).
-    void freeze(std::size_t i);
+    void freeze(std::size_t i) override;
 
   private:
     void compute_forces();
@@ -174,6 +146,9 @@ class Engine {
     Packing& p_;
     Options opt_;
     Modes modes_;
+    /// How each cell length moves (from Options::stress_control, then set_axis).
+    std::array<AxisControl, 3> axes_;
+    bool cell_moves_ = false; ///< any axis not fixed
     contact::Law law_;
     contact::Isa isa_ = contact::Isa::scalar; ///< the lane kernel this CPU runs
     double dt_ = 0.0;

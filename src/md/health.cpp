@@ -2,7 +2,7 @@
 // cell and the equilibrium criteria. It may call geometry/, contact/, neighbor/.
 #include "md/health.hpp"
 
-#include "md/engine.hpp"
+#include "md/dynamics.hpp"
 #include "md/equilibrium.hpp"
 
 #include <fmt/format.h>
@@ -70,9 +70,17 @@ void HealthMonitor::check(const Packing& p) const {
     }
 }
 
-void HealthMonitor::run(Engine& engine, Packing& p, long steps) const {
+void HealthMonitor::run(Dynamics& engine, Packing& p, long steps,
+                        const std::function<void(const Dynamics&)>& each_step) const {
     try {
-        engine.run(steps);
+        if (!each_step) {
+            engine.run(steps);
+        } else {
+            for (long s = 0; s < steps; ++s) {
+                engine.run(1);
+                each_step(engine);
+            }
+        }
     } catch (const BlowUp& e) {
         engine.sync_contacts();
         fail(p, e.what(), "The state diverged within the last steps: lower dt_factor or zeta");

@@ -5,11 +5,12 @@
 #include "geometry/state_check.hpp"
 
 #include <cstdint>
+#include <functional>
 #include <string>
 
 namespace granpack::md {
 
-class Engine;
+class Dynamics;
 
 /// Limits beyond which a run is declared blown up (MODEL.md section 3). None is reached by a
 /// healthy run of any shipped recipe by orders of magnitude; each is a symptom of an unstable
@@ -35,9 +36,12 @@ class HealthMonitor {
     HealthMonitor(const Packing& p, std::string what, std::string knobs, HealthLimits l = {});
     /// Throws BlowUp when the state of `p` (contacts synchronised) breaks a limit.
     void check(const Packing& p) const;
-    /// engine.run(steps), then sync_contacts and check; an exception of the engine itself
-    /// (a pair search on non-finite positions) becomes a BlowUp with the same context.
-    void run(Engine& engine, Packing& p, long steps) const;
+    /// engine.run(steps) (one step at a time, each followed by `each_step`, when that is
+    /// given), then sync_contacts and check; an exception of the engine itself (a pair search
+    /// on non-finite positions) becomes a BlowUp with the same context. md::relax runs its
+    /// blocks through it.
+    void run(Dynamics& engine, Packing& p, long steps,
+             const std::function<void(const Dynamics&)>& each_step = {}) const;
 
   private:
     [[noreturn]] void fail(const Packing& p, const std::string& what,

@@ -4,9 +4,11 @@
 
 #include "analysis/backbone.hpp"
 #include "analysis/forces.hpp"
-#include "md/engine.hpp"
+#include "md/dynamics.hpp"
 #include "md/equilibrium.hpp"
 #include "md/health.hpp"
+#include "md/relax.hpp"
+#include "protocol/recipe.hpp"
 #include "rigidity/framework.hpp"
 #include "rigidity/mechanisms.hpp"
 
@@ -60,41 +62,38 @@ DivalentRun drive(const Packing& start, const StartContacts& s0,
     const auto& cb = p.contacts[m.contact_b];
     const std::pair<int, int> own[2] = {{ca.i, ca.j}, {cb.i, cb.j}};
 
-    md::Options mo;
-    mo.dt_factor = o.dt_factor;
-    mo.stress_control = true;
-    mo.threads = o.threads;
+    RecipeParams rp; // the recipes' numerics (cell mass included), this test's time step
+    rp.dt_factor = o.dt_factor;
+    rp.threads = o.threads;
     md::Modes modes;
     modes.no_new_contacts = !new_contacts;
-    md::Engine engine(p, mo, modes);
-    const md::HealthMonitor health(p, "divalent test",
-                                   "dt_factor = " + std::to_string(o.dt_factor));
-    const long total = static_cast<long>(std::ceil(o.time / engine.dt()));
+    const auto engine = md::make_dynamics(p, md_options(rp, true), modes);
+    const md::HealthMonitor health(p, "divalent test", knobs(rp));
     const int every = std::max(1, o.check_every);
     double next_trace = 0.0;
-    while (run.steps < total) {
-        const long chunk = std::min<long>(every, total - run.steps);
-        health.run(engine, p, chunk);
-        run.steps += chunk;
+    md::RelaxRule rule; // for the test's time, or until the sphere has rolled off
+    rule.block = every;
+    rule.max_steps = static_cast<long>(std::ceil(o.time / engine->dt()));
+    rule.look = [&](long steps) {
+        run.steps = steps;
         const double d = p.cell.branch(r0, p.r[i]).norm();
         run.max_displacement = std::max(run.max_displacement, d);
         run.final_displacement = d;
-        const double t = static_cast<double>(run.steps) * engine.dt();
+        const double t = static_cast<double>(run.steps) * engine->dt();
         if (t >= next_trace) {
             run.trace_t.push_back(t);
             run.trace_displacement.push_back(d);
             next_trace += o.trace_interval;
         }
         // Rolled off: no need to follow it further.
-        if (run.max_displacement > o.max_displacement) {
-            run.rolled_away = true;
-            break;
-        }
-    }
+        run.rolled_away = run.max_displacement > o.max_displacement;
+        return run.rolled_away ? md::Next::stop : md::Next::go_on;
+    };
+    md::relax(*engine, p, health, rule);
     run.final_speed = p.v[i].norm();
     const double speed0 = w0 * m.velocity.norm();
     run.stopped = !run.rolled_away && run.final_speed <= o.rest_fraction * speed0;
-    engine.sync_contacts();
+    engine->sync_contacts();
     const PairSet end = touching_pairs(p);
     run.contacts_kept = end.count(own[0]) && end.count(own[1]);
     for (const auto& b : s0.backbone)

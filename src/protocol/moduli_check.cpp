@@ -8,8 +8,10 @@
 #include "contact/hertz_mindlin.hpp"
 #include "contact/stress.hpp"
 #include "geometry/renumber.hpp"
-#include "md/engine.hpp"
+#include "md/dynamics.hpp"
 #include "md/equilibrium.hpp"
+#include "md/health.hpp"
+#include "md/relax.hpp"
 #include "protocol/recipe.hpp"
 
 #include <algorithm>
@@ -112,36 +114,34 @@ Relaxed strain_and_relax(const Packing& p0, const Vec3& eps, const ModuliCheckOp
     RecipeParams rp;
     rp.dt_factor = o.dt_factor;
     rp.threads = o.threads;
-    md::Engine engine(p, md_options(rp, false));
+    const auto engine = md::make_dynamics(p, md_options(rp, false));
+    const md::HealthMonitor health(p, "moduli check", knobs(rp));
     md::EquilibriumThresholds thr;
     thr.force = force_tolerance;
     thr.moment = force_tolerance;
     thr.stress = std::numeric_limits<double>::infinity(); // the cell is held: no stress target
     thr.kinetic = kinetic_tolerance;
-    const auto max_steps = static_cast<long>(std::ceil(o.max_time / engine.dt()));
     const int interval = std::max(1, o.check_interval);
     const long every = std::max<long>(interval, o.progress_every);
     Relaxed out;
-    while (out.steps < max_steps) {
-        engine.run(interval);
-        out.steps += interval;
-        engine.sync_contacts();
+    md::RelaxRule rule; // until the criteria hold at the held cell
+    rule.block = interval;
+    rule.max_steps = static_cast<long>(std::ceil(o.max_time / engine->dt()));
+    rule.look = [&](long steps) {
+        out.steps = steps;
         for (const auto& c : p.contacts)
             if (analysis::at_coulomb_limit(c, p.material.mu)) out.sliding.insert({c.i, c.j});
         const md::EquilibriumReport r = md::check_equilibrium(p, thr);
         if (o.progress && out.steps % every < interval)
             o.progress(
-                progress_line(p, r, rattler, what, static_cast<double>(out.steps) * engine.dt()));
-        if (r.all_met()) {
-            out.converged = true;
-            break;
-        }
-    }
+                progress_line(p, r, rattler, what, static_cast<double>(out.steps) * engine->dt()));
+        return r.all_met() ? md::Next::stop : md::Next::go_on;
+    };
+    out.converged = md::relax(*engine, p, health, rule).stopped;
     if (o.progress)
         o.progress(progress_line(p, md::check_equilibrium(p, thr), rattler,
                                  what + (out.converged ? " converged" : " NOT converged"),
-                                 static_cast<double>(out.steps) * engine.dt()));
-    engine.sync_contacts();
+                                 static_cast<double>(out.steps) * engine->dt()));
     out.sigma = voigt_stress(contact::stress(p).contact);
     for (const auto& c : p.contacts)
         if (c.N > 0.0) out.contacts.insert({c.i, c.j});

@@ -3,7 +3,8 @@
 #include "md/health.hpp"
 
 #include "geometry/renumber.hpp"
-#include "md/engine.hpp"
+#include "md/dynamics.hpp"
+#include "md/relax.hpp"
 #include "protocol/builtin_recipes.hpp"
 #include "protocol/stage.hpp"
 
@@ -14,6 +15,7 @@
 #include <deque>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -236,6 +238,18 @@ void require_dissipation(const RecipeParams& q, const std::string& stage) {
 
 namespace {
 
+/// The first multiple of `block` steps whose time exceeds max_time (the block after which a run
+/// that has not stopped fails); the largest long for an infinite max_time.
+long step_limit(double max_time, double dt, long block) {
+    if (!(max_time / dt < 1e17)) return std::numeric_limits<long>::max();
+    auto k = static_cast<long>(max_time / dt) / block;
+    while (k > 1 && static_cast<double>((k - 1) * block) * dt > max_time)
+        --k;
+    while (!(static_cast<double>(k * block) * dt > max_time))
+        ++k;
+    return k * block;
+}
+
 RecipeResult equilibrate_renumbered(const RecipeParams& params, Packing& p, const Hooks& hooks) {
     require_dissipation(params, "equilibrate");
     // Renumbering the spheres (a function of the state alone) at fixed stage steps, the engine
@@ -248,24 +262,30 @@ RecipeResult equilibrate_renumbered(const RecipeParams& params, Packing& p, cons
         const auto block = static_cast<std::uint64_t>(interval);
         return every > 0 && (s == 0 || (s >= block && s / every != (s - block) / every));
     };
-    std::optional<md::Engine> engine;
+    std::unique_ptr<md::Dynamics> engine;
     double max_rate = 0.0;
-    auto make_engine = [&] { // the packing holds the whole state (contacts synchronised)
+    auto make_engine = [&]() -> md::Dynamics& { // the packing holds the whole state
         if (engine) max_rate = std::max(max_rate, engine->max_strain_rate());
+        engine.reset(); // the old engine no longer writes the packing
         if (renumber_due(p.progress.stage_steps)) renumber(p, spatial_order(p));
-        engine.emplace(p, md_options(params, true));
+        engine = md::make_dynamics(p, md_options(params, true));
+        return *engine;
     };
     make_engine();
     const double dt = engine->dt();
     const auto t0 = Clock::now();
-    auto last_checkpoint = t0;
     const std::uint64_t steps_at_start = p.steps;
     EtaEstimator eta;
     RecipeResult res;
     const auto probe_steps = static_cast<std::int64_t>(std::ceil(params.probe_time / dt));
     const md::HealthMonitor health(p, "equilibrate", knobs(params));
-    for (;;) {
-        health.run(*engine, p, interval);
+
+    md::RelaxRule rule;
+    rule.block = interval;
+    const long limit = step_limit(params.max_time, dt, interval);
+    const auto done_steps = static_cast<long>(p.progress.stage_steps);
+    rule.max_steps = limit > done_steps ? limit - done_steps : 0;
+    rule.look = [&](long) {
         p.progress.stage_steps += interval;
         res.report = md::check_equilibrium(p, params.thresholds());
         const bool met = res.report.all_met();
@@ -308,26 +328,23 @@ RecipeResult equilibrate_renumbered(const RecipeParams& params, Packing& p, cons
             pr.probing = p.progress.probe_start >= 0;
             hooks.progress(pr);
         }
-        if (done) break;
-        if (static_cast<double>(p.progress.stage_steps) * dt > params.max_time) {
-            std::ostringstream msg;
-            msg << "equilibrate: no equilibrium after " << params.max_time << " tau ("
-                << p.progress.stage_steps << " steps); criteria:";
-            for (const auto& c : res.report.criteria)
-                msg << ' ' << c.name << '=' << c.value << " (< " << c.threshold << ')';
-            msg << ". A larger max_time (--max-time) allows more; a kinetic energy that does "
-                   "not decay needs more damping (zeta), a stress that oscillates a finite "
-                   "I_max or a larger cell_mass ("
-                << knobs(params) << ")";
-            throw std::runtime_error(msg.str());
-        }
-        if (hooks.checkpoint &&
-            std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >=
-                hooks.checkpoint_interval_s) {
-            hooks.checkpoint(p);
-            last_checkpoint = Clock::now();
-        }
-        if (renumber_due(p.progress.stage_steps)) make_engine(); // after the checkpoint
+        if (done) return md::Next::stop;
+        return renumber_due(p.progress.stage_steps) ? md::Next::renew : md::Next::go_on;
+    };
+    if (hooks.checkpoint) rule.checkpoint = [&] { hooks.checkpoint(p); };
+    rule.checkpoint_interval_s = hooks.checkpoint_interval_s;
+    rule.renew = make_engine; // after the checkpoint
+    if (!md::relax(*engine, p, health, rule).stopped) {
+        std::ostringstream msg;
+        msg << "equilibrate: no equilibrium after " << params.max_time << " tau ("
+            << p.progress.stage_steps << " steps); criteria:";
+        for (const auto& c : res.report.criteria)
+            msg << ' ' << c.name << '=' << c.value << " (< " << c.threshold << ')';
+        msg << ". A larger max_time (--max-time) allows more; a kinetic energy that does "
+               "not decay needs more damping (zeta), a stress that oscillates a finite "
+               "I_max or a larger cell_mass ("
+            << knobs(params) << ")";
+        throw std::runtime_error(msg.str());
     }
     res.wall_s = seconds_since(t0);
     res.md_steps = p.steps - steps_at_start;

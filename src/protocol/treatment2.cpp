@@ -1,7 +1,9 @@
 #include "protocol/treatment2.hpp"
 
-#include "md/engine.hpp"
+#include "md/dynamics.hpp"
 #include "md/health.hpp"
+#include "md/relax.hpp"
+#include "protocol/recipe.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -32,8 +34,6 @@ TreatmentII treatment_II(const Packing& p, const Backbone& b, const TreatmentIIO
     t.push = opt.force * (b.mean_force > 0.0 ? b.mean_force : 1.0);
 
     if (t.n_rattlers > 0) {
-        md::Options mo;
-        mo.stress_control = false;
         md::Modes modes;
         modes.frozen.assign(q.size(), 0);
         modes.external_force.assign(q.size(), Vec3::Zero());
@@ -52,14 +52,17 @@ TreatmentII treatment_II(const Packing& p, const Backbone& b, const TreatmentIIO
             while (u.squaredNorm() < 1e-12);
             modes.external_force[i] = t.push * u.normalized();
         }
-        md::Engine eng(q, mo, std::move(modes));
+        // The numerics of every run (time step, skin) at their defaults; the cell is held.
+        const auto eng = md::make_dynamics(q, md_options(RecipeParams{}, false), std::move(modes));
         const md::HealthMonitor health(q, "treatment II",
                                        "frictionless, fixed cell, zeta = " +
                                            std::to_string(q.material.zeta));
         std::vector<int> count(q.size());
-        while (!moving.empty() && t.steps < opt.max_steps) {
-            health.run(eng, q, opt.check_every);
-            t.steps += opt.check_every;
+        md::RelaxRule rule; // until every rattler rests
+        rule.block = opt.check_every;
+        rule.max_steps = opt.max_steps;
+        rule.look = [&](long steps) {
+            t.steps = steps;
             std::fill(count.begin(), count.end(), 0);
             for (const auto& c : q.contacts) {
                 ++count[c.i];
@@ -68,18 +71,20 @@ TreatmentII treatment_II(const Packing& p, const Backbone& b, const TreatmentIIO
             std::vector<int> still;
             for (int i : moving) {
                 const double vmax = opt.rest_velocity * std::sqrt(t.push / q.mass(i));
-                const Vec3 F = eng.force()[i] + eng.modes().external_force[i];
+                const Vec3 F = eng->force()[i] + eng->modes().external_force[i];
                 if (count[i] >= opt.min_contacts && F.norm() < opt.rest_force * t.push &&
                     q.v[i].norm() < vmax) {
-                    eng.freeze(i); // at rest: from now on a support for the others
+                    eng->freeze(i); // at rest: from now on a support for the others
                     q.v[i].setZero();
                 } else {
                     still.push_back(i);
                 }
             }
             moving.swap(still);
-        }
-        eng.sync_contacts();
+            return moving.empty() ? md::Next::stop : md::Next::go_on;
+        };
+        md::relax(*eng, q, health, rule);
+        eng->sync_contacts();
         t.n_resting = t.n_rattlers - static_cast<int>(moving.size());
         t.all_rest = moving.empty();
     } else {

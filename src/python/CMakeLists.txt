@@ -29,9 +29,8 @@ set_target_properties(granpack_python PROPERTIES OUTPUT_NAME _granpack
                       LIBRARY_OUTPUT_DIRECTORY ${GRANPACK_PYTHON_PACKAGE_DIR})
 target_link_libraries(granpack_python PRIVATE granpack_protocol granpack_io granpack_analysis
                       granpack_rigidity nlohmann_json::nlohmann_json)
-add_custom_command(TARGET granpack_python POST_BUILD
-  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/granpack/__init__.py
-          ${GRANPACK_PYTHON_PACKAGE_DIR}/__init__.py)
+# configure_file re-runs when __init__.py changes (a post-build copy missed edits of it alone).
+configure_file(granpack/__init__.py ${GRANPACK_PYTHON_PACKAGE_DIR}/__init__.py COPYONLY)
 
 # cmake --install: the package into PREFIX/GRANPACK_PYTHON_INSTALL_DIR (Debian's /usr/local
 # python3 also looks in lib/python3/dist-packages), the plotting script into share/granpack.

@@ -10,6 +10,7 @@
 #include "io/validate.hpp"
 #include "md/equilibrium.hpp"
 #include "protocol/moduli_check.hpp"
+#include "protocol/prepare.hpp"
 #include "protocol/recipe.hpp"
 #include "protocol/stage.hpp"
 #include "protocol/treatment2.hpp"
@@ -595,6 +596,49 @@ run-wide parameter of recipe_defaults(recipe) overridden by keyword (n, seed, mu
 kappa, zeta, I_max, max_time, threads, ...). Recipes built on another state (B, C, ...) take
 that packing as source. progress(dict) is called at every equilibrium check. Returns the new
 packing and {"equilibrium": criteria, "wall_s", "md_steps", "max_strain_rate"}.)");
+
+    m.def(
+        "prepare",
+        [](const std::string& name, const std::string& out, std::optional<std::string> from_file,
+           bool resume, double checkpoint_s, const py::object& progress,
+           const py::kwargs& overrides) {
+            const protocol::Recipe recipe = recipe_named(name);
+            const protocol::RecipeParams params = recipe_params(recipe, overrides);
+            try {
+                protocol::check_sphere_count(recipe, params);
+            } catch (const protocol::RecipeError& e) {
+                throw py::value_error(e.what());
+            }
+            if (!(checkpoint_s >= 0.0))
+                throw py::value_error("checkpoint_s: must be a number >= 0 (seconds)");
+            protocol::PrepareOptions po;
+            po.from = from_file.value_or("");
+            po.fresh = !resume;
+            po.checkpoint_s = checkpoint_s;
+            const protocol::PackingFiles files{
+                [](const std::string& path) { return io::read_packing(path); },
+                [](const std::string& path, const Packing& q) { io::write_packing(path, q); }};
+            PyPacking r;
+            try {
+                const protocol::Hooks hooks = hooks_for(progress);
+                py::gil_scoped_release nogil;
+                r.p = protocol::prepare(recipe, params, out, po, files, hooks);
+            } catch (const protocol::RecipeError& e) {
+                throw py::value_error(e.what());
+            }
+            return r;
+        },
+        "recipe"_a, "out"_a, "from_file"_a = py::none(), "resume"_a = true, "checkpoint_s"_a = 60.0,
+        "progress"_a = py::none(),
+        R"(prepare(recipe, out, from_file=None, resume=True, checkpoint_s=60, progress=None, **overrides) -> Packing
+
+Prepare a recipe into the HDF5 file `out`, as `granpack prepare` does: run-wide parameters
+overridden by keyword (n, seed, ...); a recipe built on another state (C from A, B from D) starts
+from from_file, or prepares its source first into OUT.source-STATE.h5 (reused when there).
+A checkpoint OUT.checkpoint.h5 is written every checkpoint_s seconds and at every stage end; with
+resume=True an existing checkpoint made with the same parameters is resumed (bit for bit the
+uninterrupted run), with resume=False it is ignored. An exception raised by progress(dict)
+interrupts the run, leaving the checkpoint.)");
 
     m.def(
         "run_stage",

@@ -2,6 +2,8 @@
 // reuse of finished samples, results.json and the report. It may call protocol/, io/ and below.
 #include "study/study.hpp"
 
+#include "protocol/prepare.hpp"
+
 #include "geometry/lattice.hpp"
 #include "io/packing_file.hpp"
 #include "protocol/parameters.hpp"
@@ -37,7 +39,23 @@ void write_json_file(const std::string& path, const nlohmann::json& j) {
 
 namespace {
 
-/// One sample, prepared (or reused, or resumed from its checkpoint by work.prepare) and
+/// A sample's preparation: protocol::prepare into its file with io's files, resuming from its
+/// checkpoint; a checkpoint made with other parameters is started over.
+Packing prepare_sample(const protocol::Recipe& rec, const protocol::RecipeParams& par,
+                       const Sample& s, const std::string& from, bool shared,
+                       const SampleWork& work) {
+    protocol::PrepareOptions po;
+    po.label = s.label;
+    po.replace_stale = true;
+    po.from = from;
+    const protocol::PackingFiles files{
+        [](const std::string& path) { return io::read_packing(path); },
+        [](const std::string& path, const Packing& q) { io::write_packing(path, q); }};
+    return protocol::prepare(rec, par, s.file, po, files,
+                             work.display ? work.display(shared) : protocol::Hooks{});
+}
+
+/// One sample, prepared (or reused, or resumed from its checkpoint by protocol::prepare) and
 /// analysed (or its analysis reused): what a thread of the threaded run and an MPI rank both
 /// run. `from` is the file of its source sample ("" for a state without a source).
 SampleResult prepare_and_analyze(const StudyOptions& o, const protocol::Recipe& rec,
@@ -61,7 +79,11 @@ SampleResult prepare_and_analyze(const StudyOptions& o, const protocol::Recipe& 
         }
     }
     if (!reuse) {
-        p = work.prepare(rec, par, s, from, shared);
+        if (work.prepare) {
+            p = work.prepare(rec, par, s, from, shared);
+        } else {
+            p = prepare_sample(rec, par, s, from, shared, work);
+        }
         const double prep_wall =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
         write_json_file(s.file + ".wall.json", {{"prepare_wall_s", prep_wall}});

@@ -1,8 +1,8 @@
 #pragma once
 // study/ owns studies of many samples (`granpack paper`): the task graph in dependency order, its
 // run over threads or MPI ranks, the reuse of finished samples, results.json and the report.
-// It may call protocol/, io/ and the layers below; preparing and analysing a sample is its
-// caller's (cli/), handed in as SampleWork.
+// It may call protocol/, io/ and the layers below; how a sample's preparation is shown and how
+// it is analysed are its caller's (cli/), handed in as SampleWork.
 #include "geometry/packing.hpp"
 #include "protocol/recipe.hpp"
 
@@ -61,9 +61,12 @@ struct SampleResult {
 
 /// The work on one sample, given by the caller.
 struct SampleWork {
-    /// Prepare `recipe` with `params` into sample.file (resuming from its checkpoint), starting
-    /// from the packing in file `from` ("" for a state without a source); `shared_screen`:
-    /// several samples run at once. Returns the finished packing.
+    /// How a preparation shows its progress and notes (`shared_screen`: several samples run
+    /// at once); the study prepares each sample with protocol::prepare and io's files.
+    std::function<protocol::Hooks(bool shared_screen)> display;
+    /// Unset: that preparation. Set (tests of the scheduling): a stand-in that prepares
+    /// `recipe` with `params` into sample.file from the packing in file `from` ("" for a state
+    /// without a source) and returns the packing.
     std::function<Packing(const protocol::Recipe& recipe, const protocol::RecipeParams& params,
                           const Sample& sample, const std::string& from, bool shared_screen)>
         prepare;

@@ -1,6 +1,7 @@
 // Stage `hold`: MD at a fixed cell for a given time, recording the mean pressure.
-#include "md/engine.hpp"
+#include "md/dynamics.hpp"
 #include "md/health.hpp"
+#include "md/relax.hpp"
 #include "protocol/recipe.hpp"
 #include "protocol/stage.hpp"
 
@@ -13,24 +14,19 @@ namespace granpack::protocol {
 namespace {
 
 std::vector<NamedValue> apply(const StageContext& c, Packing& p) {
-    md::Engine engine(p, md_options(c.run, false));
+    const auto engine = md::make_dynamics(p, md_options(c.run, false));
     const md::HealthMonitor health(p, "hold", knobs(c.run));
-    const auto steps = static_cast<std::uint64_t>(std::ceil(c.field("time") / engine.dt()));
-    const std::uint64_t interval = static_cast<std::uint64_t>(std::max(1, c.run.check_interval));
+    const auto steps = static_cast<long>(std::ceil(c.field("time") / engine->dt()));
     double sum = 0.0;
-    for (std::uint64_t s = 0; s < steps; ++s) {
-        engine.step();
-        sum += engine.last_stress().pressure();
-        if ((s + 1) % interval == 0) {
-            engine.sync_contacts();
-            health.check(p);
-        }
-    }
-    engine.sync_contacts();
-    health.check(p);
-    p.progress.stage_steps = steps;
+    md::RelaxRule rule; // the hold's rule: its time, nothing else
+    rule.block = std::max(1, c.run.check_interval);
+    rule.max_steps = steps;
+    rule.look = [](long) { return md::Next::go_on; };
+    rule.each_step = [&](const md::Dynamics& e) { sum += e.last_stress().pressure(); };
+    md::relax(*engine, p, health, rule);
+    p.progress.stage_steps = static_cast<std::uint64_t>(steps);
     return {{"time", c.field("time")},
-            {"md_steps", steps},
+            {"md_steps", static_cast<std::uint64_t>(steps)},
             {"mean_pressure", steps ? sum / static_cast<double>(steps) : 0.0}};
 }
 

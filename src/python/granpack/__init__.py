@@ -20,6 +20,7 @@ from ._granpack import (  # noqa: F401
     fcc_lattice,
     load,
     moduli,
+    prepare,
     recipe_defaults,
     recipes,
     render,
