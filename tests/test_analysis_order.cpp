@@ -14,21 +14,6 @@
 using namespace granpack;
 using namespace granpack::analysis;
 
-namespace {
-
-Packing sc_lattice(int k) {
-    Packing p;
-    p.cell.L = Vec3(k, k, k);
-    for (int x = 0; x < k; ++x)
-        for (int y = 0; y < k; ++y)
-            for (int z = 0; z < k; ++z)
-                p.r.push_back(Vec3(x, y, z) + Vec3::Constant(0.5));
-    p.R.assign(p.r.size(), 0.5);
-    return p;
-}
-
-} // namespace
-
 TEST(SphericalHarmonics, AdditionTheoremAndClosedForm) {
     std::mt19937_64 rng(7);
     std::normal_distribution<double> g;
@@ -96,7 +81,7 @@ TEST(BondOrder, PerfectHcp) {
 }
 
 TEST(BondOrder, PerfectSimpleCubic) {
-    const Packing p = sc_lattice(5);
+    const Packing p = test::simple_cubic(5);
     const BondOrder b = bond_order(p, 1.2);
     EXPECT_EQ(b.n_bonds, 3 * b.n);
     for (int i = 0; i < b.n; ++i) {
@@ -134,14 +119,8 @@ TEST(BondOrder, RotatedCuboctahedronKeepsFccValues) {
 }
 
 TEST(BondOrder, IdealGasIsDisordered) {
-    Packing p;
     const int n = 4000;
-    p.cell.L = Vec3::Constant(std::cbrt(n * M_PI / 6.0 / 0.6));
-    std::mt19937_64 rng(3);
-    std::uniform_real_distribution<double> u(0.0, 1.0);
-    for (int i = 0; i < n; ++i)
-        p.r.push_back(Vec3(u(rng), u(rng), u(rng)).cwiseProduct(p.cell.L));
-    p.R.assign(n, 0.5);
+    const Packing p = test::ideal_gas(Vec3::Constant(std::cbrt(n * M_PI / 6.0 / 0.6)), n, 3);
     const BondOrder b = bond_order(p, 1.4);
     // Uncorrelated bonds: |q_6m| ~ 1/sqrt(4 pi N_b), so Q6 ~ sqrt(13/(13 N_b))... far below 0.05.
     EXPECT_LT(b.Q6_global, 0.05);
@@ -153,13 +132,8 @@ TEST(BondOrder, IdealGasIsDisordered) {
 }
 
 TEST(Pairs, CellListMatchesAllPairs) {
-    Packing p;
     const int n = 700;
-    p.cell.L = Vec3(7.1, 8.3, 9.2);
-    std::mt19937_64 rng(11);
-    std::uniform_real_distribution<double> u(0.0, 1.0);
-    for (int i = 0; i < n; ++i)
-        p.r.push_back(Vec3(u(rng), u(rng), u(rng)).cwiseProduct(p.cell.L));
+    const Packing p = test::ideal_gas(Vec3(7.1, 8.3, 9.2), n, 11);
     const auto fast = pairs_within(p.cell, p.r, 1.5);
     std::size_t count = 0;
     for (int i = 0; i < n; ++i)

@@ -3,6 +3,8 @@
 #include "analysis/bond_order.hpp"
 #include "analysis/structure.hpp"
 
+#include "fixtures.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,14 +14,8 @@ using namespace granpack;
 using namespace granpack::analysis;
 
 TEST(PairCorrelation, IdealGasIsOneWithinStatisticalError) {
-    Packing p;
     const int n = 3000;
-    p.cell.L = Vec3(13.0, 14.0, 15.0);
-    std::mt19937_64 rng(5);
-    std::uniform_real_distribution<double> u(0.0, 1.0);
-    for (int i = 0; i < n; ++i)
-        p.r.push_back(Vec3(u(rng), u(rng), u(rng)).cwiseProduct(p.cell.L));
-    p.R.assign(n, 0.5);
+    const Packing p = test::ideal_gas(Vec3(13.0, 14.0, 15.0), n, 5);
     const PairCorrelation g = pair_correlation(p, 5.0, 0.05);
     ASSERT_EQ(g.g.size(), 100u);
     // Each bin count is binomial with mean E_k: chi^2 over the bins must look like chi^2_100.
@@ -47,15 +43,8 @@ TEST(PairCorrelation, IdealGasIsOneWithinStatisticalError) {
 TEST(GapCoordination, SimpleCubicWithKnownGap) {
     // Simple cubic, spacing 1 + g0, diameter 1: six neighbours at gap g0, the next twelve at
     // sqrt(2)(1 + g0) - 1 > 0.4.
-    Packing p;
     const double g0 = 3e-3;
-    const int k = 5;
-    p.cell.L = Vec3::Constant(k * (1 + g0));
-    for (int x = 0; x < k; ++x)
-        for (int y = 0; y < k; ++y)
-            for (int z = 0; z < k; ++z)
-                p.r.push_back(Vec3(x, y, z) * (1 + g0));
-    p.R.assign(p.r.size(), 0.5);
+    const Packing p = test::simple_cubic(5, 1 + g0, 0.0);
     const GapCoordination zh = gap_coordination(p, 1e-5, 0.5, 10);
     ASSERT_EQ(zh.h.size(), 48u); // 4.7 decades, 10 per decade, both ends
     EXPECT_NEAR(zh.h.front(), 1e-5, 1e-18);

@@ -14,20 +14,6 @@ using namespace granpack;
 
 namespace {
 
-/// Two equal spheres on the x axis in a large fixed cell, approaching at speed v0.
-Packing two_spheres(double v0, double kappa, double mu, double zeta) {
-    Packing p;
-    p.cell.L = Vec3(10.0, 10.0, 10.0);
-    p.r = {Vec3(4.0, 5.0, 5.0), Vec3(5.0 + 1e-9, 5.0, 5.0)};
-    p.v = {Vec3(0.5 * v0, 0, 0), Vec3(-0.5 * v0, 0, 0)};
-    p.omega = {Vec3::Zero(), Vec3::Zero()};
-    p.R = {0.5, 0.5};
-    p.material.kappa = kappa;
-    p.material.mu = mu;
-    p.material.zeta = zeta;
-    return p;
-}
-
 struct Collision {
     double peak_force = 0.0;
     double duration = 0.0;
@@ -36,7 +22,8 @@ struct Collision {
 
 /// Run a head-on collision in the engine with dt = t_Hertz / steps_per_contact.
 Collision collide(double v0, double kappa, double zeta, int steps_per_contact = 4000) {
-    Packing p = two_spheres(v0, kappa, 0.0, zeta);
+    // Two equal spheres 1e-9 a apart on the x axis of a large fixed cell, approaching at v0.
+    Packing p = test::head_on_pair(1e-9, v0, kappa, 0.0, zeta);
     const double k = p.material.Et() / 3.0; // N = k h^1.5 for a = 1
     const double meff = 0.5;
     const double hmax = std::pow(1.25 * meff * v0 * v0 / k, 0.4);

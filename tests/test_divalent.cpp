@@ -1,10 +1,13 @@
-// The divalent stability test of the paper's appendix D (issue 5): the MD switch that forbids
+// The divalent stability test of the paper's appendix D: the MD switch that forbids
 // new contacts, and a small frictional packing whose divalent spheres are driven along their
 // rolling mechanism.
 #include "analysis/backbone.hpp"
 #include "md/engine.hpp"
 #include "protocol/divalent_test.hpp"
 #include "protocol/recipe.hpp"
+
+#include "fixtures.hpp"
+#include "fixtures_prepared.hpp"
 
 #include <gtest/gtest.h>
 
@@ -16,16 +19,7 @@ namespace {
 
 /// Two equal spheres on the x axis in a large fixed cell, `gap` apart, approaching at v0.
 Packing approaching_pair(double gap, double v0) {
-    Packing p;
-    p.cell.L = Vec3(10.0, 10.0, 10.0);
-    p.r = {Vec3(4.0, 5.0, 5.0), Vec3(5.0 + gap, 5.0, 5.0)};
-    p.v = {Vec3(0.5 * v0, 0, 0), Vec3(-0.5 * v0, 0, 0)};
-    p.omega = {Vec3::Zero(), Vec3::Zero()};
-    p.R = {0.5, 0.5};
-    p.material.kappa = 1000.0;
-    p.material.mu = 0.3;
-    p.material.zeta = 0.0;
-    return p;
+    return test::head_on_pair(gap, v0, 1000.0, 0.3, 0.0);
 }
 
 double separating_speed_after(Packing p, bool no_new, double time) {
@@ -61,13 +55,9 @@ TEST(NoNewContacts, ApproachingSpheresPassThroughButTouchingOnesStillRepel) {
 }
 
 TEST(DivalentTest, DrivenSphereRollsFreelyAlongItsMechanismAndTheRunsReport) {
-    const protocol::Recipe rec = protocol::load_recipe("D");
-    protocol::RecipeParams par = rec.params();
-    par.n = 256;
-    par.seed = 3;
-    Packing p;
-    const auto prep = protocol::run_recipe(rec, par, p, {});
-    ASSERT_TRUE(prep.report.all_met());
+    test::Prepared prep = test::prepare_state("D", 256, 3);
+    ASSERT_TRUE(prep.result.report.all_met());
+    Packing& p = prep.p;
 
     protocol::DivalentTestOptions o;
     o.count = 2;

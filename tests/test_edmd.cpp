@@ -6,6 +6,8 @@
 #include "geometry/size_distribution.hpp"
 #include "geometry/steinhardt.hpp"
 
+#include "fixtures.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -19,18 +21,6 @@ using namespace granpack::edmd;
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// Two spheres in a large cubic cell (L = 10 a), so that no image interferes.
-Packing two_spheres(const Vec3& r1, const Vec3& v1, double R1, const Vec3& r2, const Vec3& v2,
-                    double R2) {
-    Packing p;
-    p.cell.L = Vec3(10.0, 10.0, 10.0);
-    p.r = {r1, r2};
-    p.v = {v1, v2};
-    p.R = {R1, R2};
-    p.omega.assign(2, Vec3::Zero());
-    return p;
-}
 
 double kinetic(const Packing& p) {
     double k = 0.0;
@@ -86,7 +76,7 @@ TEST(CollisionTime, ContactDistanceAtThePredictedTime) {
 }
 
 TEST(TwoSpheres, HeadOnEqualMasses) {
-    Packing p = two_spheres({4, 5, 5}, {1, 0, 0}, 0.5, {6, 5, 5}, {-1, 0, 0}, 0.5);
+    Packing p = test::two_spheres({4, 5, 5}, {1, 0, 0}, 0.5, {6, 5, 5}, {-1, 0, 0}, 0.5);
     EventDriven sim(p);
     sim.advance(1.0, 100);
     sim.write_to(p);
@@ -102,7 +92,7 @@ TEST(TwoSpheres, HeadOnEqualMasses) {
 TEST(TwoSpheres, HeadOnUnequalMasses) {
     // R = 0.5 (m = 1) hits R = 0.75 (m = 3.375) at rest: v1' = (m1-m2)/(m1+m2) v, v2' = 2 m1
     // v/(m1+m2)
-    Packing p = two_spheres({3, 5, 5}, {2, 0, 0}, 0.5, {6, 5, 5}, {0, 0, 0}, 0.75);
+    Packing p = test::two_spheres({3, 5, 5}, {2, 0, 0}, 0.5, {6, 5, 5}, {0, 0, 0}, 0.75);
     const double m1 = 1.0, m2 = 3.375;
     EventDriven sim(p);
     sim.advance(kInf, 1);
@@ -117,7 +107,7 @@ TEST(TwoSpheres, ObliqueCollision) {
     // Impact parameter 0.6 (contact distance 1): at contact n = (0.8, 0.6, 0). Equal masses: the
     // struck sphere leaves along n with the normal part, the striker keeps the tangential part.
     const double v = 1.5;
-    Packing p = two_spheres({2, 5, 5}, {v, 0, 0}, 0.5, {5, 5.6, 5}, {0, 0, 0}, 0.5);
+    Packing p = test::two_spheres({2, 5, 5}, {v, 0, 0}, 0.5, {5, 5.6, 5}, {0, 0, 0}, 0.5);
     EventDriven sim(p);
     sim.advance(kInf, 1);
     const double t_contact = (3.0 - 0.8) / v;
@@ -132,7 +122,7 @@ TEST(TwoSpheres, ObliqueCollision) {
 
 TEST(TwoSpheres, AcrossThePeriodicFace) {
     // Same head-on collision through the face x = 0 / x = L.
-    Packing p = two_spheres({9.5, 5, 5}, {1, 0, 0}, 0.5, {1.5, 5, 5}, {-1, 0, 0}, 0.5);
+    Packing p = test::two_spheres({9.5, 5, 5}, {1, 0, 0}, 0.5, {1.5, 5, 5}, {-1, 0, 0}, 0.5);
     EventDriven sim(p);
     sim.advance(kInf, 1);
     EXPECT_NEAR(sim.time(), 0.5, 1e-14);
@@ -154,7 +144,7 @@ TEST(SmallCell, ThirtyTwoSpheresConserveEnergy) {
 }
 
 TEST(TwoSpheres, AtRestNothingHappens) {
-    Packing p = two_spheres({4, 5, 5}, {0, 0, 0}, 0.5, {6, 5, 5}, {0, 0, 0}, 0.5);
+    Packing p = test::two_spheres({4, 5, 5}, {0, 0, 0}, 0.5, {6, 5, 5}, {0, 0, 0}, 0.5);
     EventDriven sim(p);
     EXPECT_EQ(sim.advance(kInf, 10), 0u);
     sim.write_to(p);
@@ -317,7 +307,7 @@ TEST(TwoSpheres, ObliqueUnequalRadiiAndMasses) {
     // = (0.8, 0.6, 0), reached after (3 - 0.8)/v. The impulse J = 2 m1 m2/(m1 + m2) v.n along n
     // conserves momentum and energy; the contact point lies at R1 from the first centre along n.
     const double v = 1.3, R1 = 0.3, R2 = 0.7;
-    Packing p = two_spheres({2, 5, 5}, {v, 0, 0}, R1, {5, 5.6, 5}, {0, 0, 0}, R2);
+    Packing p = test::two_spheres({2, 5, 5}, {v, 0, 0}, R1, {5, 5.6, 5}, {0, 0, 0}, R2);
     const double m1 = 8 * R1 * R1 * R1, m2 = 8 * R2 * R2 * R2;
     const Vec3 P0 = momentum(p);
     const double K0 = kinetic(p);

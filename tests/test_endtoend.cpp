@@ -1,8 +1,10 @@
-// Small end-to-end packings checked against the paper's figures (issue 2): frictionless
+// Small end-to-end packings checked against the paper's figures: frictionless
 // samples at kappa = 39000 (state A) and mu = 0.3 samples at kappa = 181000 (state D).
 #include "analysis/backbone.hpp"
 #include "md/equilibrium.hpp"
 #include "protocol/recipe.hpp"
+
+#include "fixtures_prepared.hpp"
 
 #include <gtest/gtest.h>
 
@@ -12,16 +14,11 @@ using namespace granpack;
 
 namespace {
 
+/// An equilibrated sample of 500 spheres of state A at kappa = 39000 or D at 181000.
 Packing prepare(const std::string& state, std::uint64_t seed) {
-    const protocol::Recipe rec = protocol::load_recipe(state);
-    protocol::RecipeParams par = rec.params();
-    par.n = 500;
-    par.seed = seed;
-    par.kappa = state == "A" ? 39000.0 : 181000.0;
-    Packing p;
-    const auto r = protocol::run_recipe(rec, par, p, {});
-    EXPECT_TRUE(r.report.all_met()) << state << " seed " << seed << " not in equilibrium";
-    return p;
+    return test::equilibrated(state, 500, seed, [&](protocol::RecipeParams& par) {
+        par.kappa = state == "A" ? 39000.0 : 181000.0;
+    });
 }
 
 } // namespace

@@ -1,4 +1,4 @@
-// io/ formats (issue 7): round trips through LAMMPS data and dump, extended XYZ and HDF5 keep the
+// io/ formats: round trips through LAMMPS data and dump, extended XYZ and HDF5 keep the
 // positions, radii and cell; the Debian LAMMPS binary reads our data file; malformed files
 // are named with their line; the .vtu has the right counts; the picture shows what it should.
 #include "analysis/backbone.hpp"
@@ -9,10 +9,12 @@
 #include "io/text_file.hpp"
 #include "protocol/recipe.hpp"
 
+#include "fixtures.hpp"
+#include "fixtures_prepared.hpp"
+
 #include <gtest/gtest.h>
 
 #include <array>
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -28,12 +30,7 @@ namespace fs = std::filesystem;
 namespace {
 
 fs::path temp_dir() {
-    static const fs::path d = [] {
-        fs::path p =
-            fs::temp_directory_path() / ("granpack_test_formats_" + std::to_string(::getpid()));
-        fs::create_directories(p);
-        return p;
-    }();
+    static const fs::path d = test::scratch_dir("formats");
     return d;
 }
 
@@ -43,15 +40,7 @@ std::string tmp(const std::string& name) {
 
 /// An equilibrated frictionless packing of 108 spheres (state A, about 3 s), made once.
 const Packing& equilibrated() {
-    static const Packing p = [] {
-        const protocol::Recipe recipe = protocol::load_recipe("A");
-        protocol::RecipeParams par = recipe.params();
-        par.n = 108;
-        par.seed = 3;
-        Packing q;
-        protocol::run_recipe(recipe, par, q, {});
-        return q;
-    }();
+    static const Packing p = test::prepare_state("A", 108, 3).p;
     return p;
 }
 
@@ -121,22 +110,10 @@ void expect_same_contacts(const Packing& a, const Packing& b) {
     EXPECT_GT(seen, a.size()); // a real network: z > 2
 }
 
-std::string slurp(const std::string& path) {
-    std::ifstream in(path);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-void write_text(const std::string& path, const std::string& text) {
-    std::ofstream out(path);
-    out << text;
-}
-
 /// The FileError message of reading `text` as format f.
 std::string error_of(const std::string& name, const std::string& text, io::Format f) {
     const std::string path = tmp(name);
-    write_text(path, text);
+    test::write_file(path, text);
     try {
         io::read_any(path, f);
     } catch (const io::FileError& e) {
@@ -295,10 +272,10 @@ TEST(Formats, ImportOptionsOverrideTheFile) {
 
 // Foreign files: OVITO-style extended XYZ with extra columns and LAMMPS data with image flags.
 TEST(Formats, ReadsForeignVariants) {
-    write_text(tmp("ovito.xyz"),
-               "3\nLattice=\"4.0 0.0 0.0 0.0 5.0 0.0 0.0 0.0 6.0\" "
-               "Properties=species:S:1:id:I:1:pos:R:3:radii:R:1 Time=0.5 pbc=\"T T T\"\n"
-               "Si 1 0.5 0.5 0.5 0.5\nSi 2 1.5 0.5 0.5 0.5\nSi 3 -0.5 5.5 3 0.45\n");
+    test::write_file(tmp("ovito.xyz"),
+                     "3\nLattice=\"4.0 0.0 0.0 0.0 5.0 0.0 0.0 0.0 6.0\" "
+                     "Properties=species:S:1:id:I:1:pos:R:3:radii:R:1 Time=0.5 pbc=\"T T T\"\n"
+                     "Si 1 0.5 0.5 0.5 0.5\nSi 2 1.5 0.5 0.5 0.5\nSi 3 -0.5 5.5 3 0.45\n");
     const io::Imported x = io::read_any(tmp("ovito.xyz"));
     ASSERT_EQ(x.packing.size(), 3u);
     EXPECT_EQ(x.packing.cell.L, Vec3(4, 5, 6));
@@ -306,12 +283,12 @@ TEST(Formats, ReadsForeignVariants) {
     EXPECT_EQ(x.packing.R[2], 0.45);
     EXPECT_EQ(x.packing.v[0], Vec3::Zero());
 
-    write_text(tmp("imageflags.data"),
-               "LAMMPS data file via write_data\n\n2 atoms\n1 atom types\n\n"
-               "-2.0 2.0 xlo xhi\n-2.5 2.5 ylo yhi\n0 5 zlo zhi\n\nAtoms # sphere\n\n"
-               "7 1 1.0 1.9098593171027443 0.0 0.0 1.0 0 0 0\n"
-               "3 1 1.2 1.9098593171027443 0.9 0.0 1.0 0 1 0\n\nVelocities\n\n"
-               "3 0.1 0.2 0.3 0 0 1\n7 0 0 0 0 0 0\n");
+    test::write_file(tmp("imageflags.data"),
+                     "LAMMPS data file via write_data\n\n2 atoms\n1 atom types\n\n"
+                     "-2.0 2.0 xlo xhi\n-2.5 2.5 ylo yhi\n0 5 zlo zhi\n\nAtoms # sphere\n\n"
+                     "7 1 1.0 1.9098593171027443 0.0 0.0 1.0 0 0 0\n"
+                     "3 1 1.2 1.9098593171027443 0.9 0.0 1.0 0 1 0\n\nVelocities\n\n"
+                     "3 0.1 0.2 0.3 0 0 1\n7 0 0 0 0 0 0\n");
     const io::Imported d = io::read_any(tmp("imageflags.data"));
     ASSERT_EQ(d.packing.size(), 2u);
     EXPECT_EQ(d.packing.cell.L, Vec3(4, 5, 5));
@@ -478,7 +455,7 @@ TEST(Formats, LammpsReadsOurDataFile) {
     const std::string data = tmp("for_lammps.data");
     io::write_lammps_data(data, p);
     const std::string in = tmp("read.in");
-    write_text(
+    test::write_file(
         in, "units lj\natom_style sphere\nboundary p p p\nread_data " + data +
                 "\nprint \"GRANPACK natoms $(atoms) lx $(lx:%.17g) ly $(ly:%.17g) lz $(lz:%.17g) "
                 "mass $(mass(all):%.17g)\"\n"
@@ -514,7 +491,7 @@ TEST(Formats, VtuHasSpheresAndContactLines) {
     const std::string path = tmp("net.vtu");
     const io::SphereFields f = io::sphere_fields(p);
     io::write_vtu(path, p, f);
-    const std::string x = slurp(path);
+    const std::string x = test::file_text(path);
     std::size_t crossing = 0;
     for (const auto& c : p.contacts)
         if ((p.r[c.j] - p.r[c.i] - p.cell.branch(p.r[c.i], p.r[c.j])).norm() > 1e-9) ++crossing;
@@ -552,27 +529,33 @@ TEST(Formats, RenderShowsColouredSpheresAndRattlers) {
     ASSERT_EQ(img.width, 400);
     ASSERT_EQ(img.height, 400);
     int covered = 0;
+    double cx = 0.0, cy = 0.0;
     for (int y = 0; y < img.height; ++y)
         for (int x = 0; x < img.width; ++x) {
             const auto* c = img.at(x, y);
-            if (!(c[0] == 255 && c[1] == 255 && c[2] == 255)) ++covered;
+            if (!(c[0] == 255 && c[1] == 255 && c[2] == 255)) {
+                ++covered;
+                cx += x;
+                cy += y;
+            }
         }
     // frame = cell grown by R on each side, 14 a wide, over 0.94 of the pixels
     const double scale = 0.94 * 400 / 14.0;
     EXPECT_NEAR(covered, M_PI * std::pow(2.0 * scale, 2), 0.02 * M_PI * std::pow(2.0 * scale, 2));
+    // the sphere at the cell's centre is drawn at the picture's centre
+    ASSERT_GT(covered, 0);
+    EXPECT_NEAR(cx / covered, 199.5, 0.5);
+    EXPECT_NEAR(cy / covered, 199.5, 0.5);
 
-    // 4000 spheres, one rattler in front: fast, and grey pixels appear.
+    // 4000 spheres coloured by z = 4..8, then one rattler in front: grey pixels appear where
+    // it is drawn, and nowhere else does the picture change.
     Packing big = fcc_lattice(10, 0.6, 0.0, 1);
     std::vector<int> z(big.size(), 6);
     std::vector<char> rattler(big.size(), 0);
     for (std::size_t i = 0; i < big.size(); ++i)
         z[i] = 4 + static_cast<int>(i % 5);
-    const auto t0 = std::chrono::steady_clock::now();
     io::RenderOptions dflt;
     const io::Image none = io::render_packing(big, z, rattler, dflt);
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    EXPECT_LT(seconds, 5.0) << "render of 4000 spheres";
     // the sphere nearest the viewer is visible: make it a rattler
     const Vec3 e(std::cos(25 * M_PI / 180) * std::cos(35 * M_PI / 180),
                  std::cos(25 * M_PI / 180) * std::sin(35 * M_PI / 180), std::sin(25 * M_PI / 180));
@@ -592,6 +575,20 @@ TEST(Formats, RenderShowsColouredSpheresAndRattlers) {
     };
     const int view_rows = with.width; // the legend strip lies below
     EXPECT_GT(greys(with, view_rows), greys(none, view_rows) + 100);
+    // Without rattlers the spheres fill the middle of the view in colour (channels unequal).
+    int coloured = 0, changed = 0;
+    for (int y = 0; y < view_rows; ++y)
+        for (int x = 0; x < none.width; ++x) {
+            const auto* c = none.at(x, y);
+            coloured += !(c[0] == c[1] && c[1] == c[2]);
+            const auto* w = with.at(x, y);
+            changed += !(c[0] == w[0] && c[1] == w[1] && c[2] == w[2]);
+        }
+    const int view = none.width * view_rows;
+    EXPECT_GT(coloured, view / 3);
+    // Only the front sphere's disc changes: its radius 0.5 a is a small fraction of the view.
+    EXPECT_GT(changed, 100);
+    EXPECT_LT(changed, view / 100) << "the rattler changed more than its own disc";
 
     const std::string png = tmp("picture.png");
     io::write_png(png, with);

@@ -32,11 +32,7 @@ Cell box(double x, double y, double z) {
 
 /// n random points in the cell (uniform in the scaled cube), some just at its faces.
 std::vector<Vec3> random_points(const Cell& c, int n, std::uint64_t seed) {
-    std::mt19937_64 rng(seed);
-    std::uniform_real_distribution<double> u(0.0, 1.0);
-    std::vector<Vec3> r;
-    for (int i = 0; i < n; ++i)
-        r.push_back(Vec3(u(rng), u(rng), u(rng)).cwiseProduct(c.L));
+    std::vector<Vec3> r = test::uniform_points(c.L, n, seed);
     r.push_back(Vec3::Zero());
     r.push_back(c.L * (1.0 - 1e-15));
     return r;

@@ -1,5 +1,5 @@
 // Run-health checks (md/health, geometry/state_check): a diverging or impossible run stops with
-// a message naming what broke, never with a crash or a silent non-physical result (issue 16).
+// a message naming what broke, never with a crash or a silent non-physical result.
 #include "edmd/stages.hpp"
 #include "fixtures.hpp"
 #include "geometry/lattice.hpp"

@@ -4,6 +4,8 @@
 
 #include "contact/hertz_mindlin.hpp"
 
+#include "fixtures.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -18,14 +20,11 @@ namespace fs = std::filesystem;
 namespace {
 
 fs::path scratch(const std::string& name) {
-    const fs::path dir =
-        fs::temp_directory_path() / ("granpack_test_lammps_dump_" + std::to_string(::getpid()));
-    fs::create_directories(dir);
-    return dir / name;
+    return test::scratch_dir("lammps_dump") / name;
 }
 
 void write(const fs::path& f, const std::string& text) {
-    std::ofstream(f) << text;
+    test::write_file(f.string(), text);
 }
 
 std::string header(int natoms, const char* bounds = "pp pp pp", double L = 10.0, long step = 0) {

@@ -91,16 +91,8 @@ TEST(Stress, SimpleCubicLatticeWithKnownOverlap) {
     // h = 1 - b, so sigma_aa = N b / b^3 = N / b^2 and sigma_ab = 0.
     const int k = 4;
     const double b = 0.999;
-    Packing p;
-    p.cell.L = Vec3(k * b, k * b, k * b);
-    for (int x = 0; x < k; ++x)
-        for (int y = 0; y < k; ++y)
-            for (int z = 0; z < k; ++z)
-                p.r.push_back(Vec3(x + 0.5, y + 0.5, z + 0.5) * b);
+    Packing p = test::simple_cubic(k, b);
     const std::size_t n = p.r.size();
-    p.v.assign(n, Vec3::Zero());
-    p.omega.assign(n, Vec3::Zero());
-    p.R.assign(n, 0.5);
     p.material.kappa = 39000.0;
     p.material.mu = 0.3;
     md::Options o;

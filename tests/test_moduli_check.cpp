@@ -6,6 +6,8 @@
 #include "protocol/recipe.hpp"
 #include "rigidity/moduli.hpp"
 
+#include "fixtures_prepared.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,17 +15,6 @@
 namespace granpack {
 
 namespace {
-
-Packing prepared(const char* state, int n, std::uint64_t seed) {
-    const protocol::Recipe rec = protocol::load_recipe(state);
-    protocol::RecipeParams par = rec.params();
-    par.n = n;
-    par.seed = seed;
-    Packing p;
-    const auto prep = protocol::run_recipe(rec, par, p, {});
-    EXPECT_TRUE(prep.report.all_met()) << state;
-    return p;
-}
 
 /// Tensor and MD agree within 2 % on every case (B, C11, the deviatoric modulus) and on the
 /// whole stress increment, with every relaxation converged.
@@ -44,7 +35,7 @@ protocol::ModuliCheck expect_md_agrees(const Packing& p, const rigidity::Moduli&
 } // namespace
 
 TEST(ModuliCheck, FrictionlessAMatchesMdAndIsFarBelowVoigtInShear) {
-    const Packing p = prepared("A", 108, 2);
+    const Packing p = test::equilibrated("A", 108, 2);
     const rigidity::Moduli m = rigidity::elastic_moduli(p);
     ASSERT_TRUE(m.solved) << m.failure;
     ASSERT_TRUE(m.has_K2);
@@ -61,8 +52,8 @@ TEST(ModuliCheck, FrictionlessAMatchesMdAndIsFarBelowVoigtInShear) {
 }
 
 TEST(ModuliCheck, FrictionalDMatchesMdAndRelaxesLessInShear) {
-    const Packing a = prepared("A", 108, 2);
-    const Packing d = prepared("D", 108, 2);
+    const Packing a = test::equilibrated("A", 108, 2);
+    const Packing d = test::equilibrated("D", 108, 2);
     const rigidity::Moduli ma = rigidity::elastic_moduli(a), md = rigidity::elastic_moduli(d);
     ASSERT_TRUE(ma.solved && md.solved) << ma.failure << md.failure;
     EXPECT_TRUE(md.frictional);

@@ -1,4 +1,4 @@
-// The pressure_path stage (issue 14): a compression-decompression path on a small frictionless
+// The pressure_path stage: a compression-decompression path on a small frictionless
 // packing reaches every pressure, moves Phi the right way, follows the Hertz scaling at a
 // nearly fixed network, stores a series that reads back unchanged, resumes from a checkpoint
 // between steps to the same bits, and refuses a bad path naming file, line and field.
@@ -6,6 +6,9 @@
 #include "io/packing_file.hpp"
 #include "protocol/recipe.hpp"
 #include "protocol/stage.hpp"
+
+#include "fixtures.hpp"
+#include "fixtures_prepared.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -41,9 +44,7 @@ protocol::RecipeParams small(const protocol::Recipe& rec) {
 /// A state A packing at n = 108, prepared once for every test here.
 const Packing& small_A() {
     static const Packing p = [] {
-        const protocol::Recipe rec = protocol::load_recipe("A");
-        Packing q;
-        protocol::run_recipe(rec, small(rec), q, {});
+        Packing q = test::prepare_state("A", 108, 1).p; // the parameters of small(A)
         q.progress = {};
         return q;
     }();
@@ -89,11 +90,6 @@ double log_slope(const std::vector<double>& x, const std::vector<double>& y, std
         sxy += lx * ly;
     }
     return (n * sxy - sx * sy) / (n * sxx - sx * sx);
-}
-
-std::string file_bytes(const std::string& path) {
-    std::ifstream f(path, std::ios::binary);
-    return {std::istreambuf_iterator<char>(f), {}};
 }
 
 std::string error_of(const std::string& text) {
@@ -250,7 +246,7 @@ TEST(PressurePath, ResumedFromAStepBoundaryEndsBitForBit) {
     io::write_packing(b, q);
     EXPECT_EQ(p.steps, q.steps);
     EXPECT_TRUE(p.provenance.series == q.provenance.series);
-    EXPECT_TRUE(file_bytes(a) == file_bytes(b)) << "the resumed run ends in another file";
+    EXPECT_TRUE(test::file_text(a) == test::file_text(b)) << "the resumed run ends in another file";
     std::filesystem::remove_all(dir);
 }
 

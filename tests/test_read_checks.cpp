@@ -1,11 +1,13 @@
-// io/ entry checks (issue 16, defects 1, 2 and 7): every reader refuses what later layers
-// cannot survive or would report as if it were physics, with a message naming the file, the
-// field and the reason. The HDF5 cases are forged with the C API from a valid file.
+// io/ entry checks: every reader refuses what later layers cannot survive or would report as
+// if it were physics, with a message naming the file, the field and the reason. The HDF5 cases are
+// forged with the C API from a valid file.
 #include "geometry/lattice.hpp"
 #include "geometry/renumber.hpp"
 #include "io/formats.hpp"
 #include "io/lammps_dump.hpp"
 #include "io/packing_file.hpp"
+
+#include "fixtures.hpp"
 
 #include <gtest/gtest.h>
 #include <hdf5.h>
@@ -23,12 +25,7 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string tmp(const std::string& name) {
-    static const fs::path d = [] {
-        fs::path p =
-            fs::temp_directory_path() / ("granpack_test_read_checks_" + std::to_string(::getpid()));
-        fs::create_directories(p);
-        return p;
-    }();
+    static const fs::path d = test::scratch_dir("read_checks");
     return (d / name).string();
 }
 
@@ -120,10 +117,6 @@ void set_value(hid_t f, const char* name, std::size_t index, double value) {
     H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, all.data());
     H5Sclose(space);
     H5Dclose(d);
-}
-
-void write_text(const std::string& path, const std::string& text) {
-    std::ofstream(path) << text;
 }
 
 const double kInf = std::numeric_limits<double>::infinity();
@@ -302,61 +295,65 @@ TEST(ReadChecks, ImpossibleDumpIsRefused) {
     const std::string head = "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n2\n"
                              "ITEM: BOX BOUNDS pp pp pp\n0 4\n0 4\n0 4\n"
                              "ITEM: ATOMS id type x y z radius\n";
-    write_text(tmp("nan.dump"), head + "1 1 nan 1 1 0.5\n2 1 2 2 2 0.5\n");
+    test::write_file(tmp("nan.dump"), head + "1 1 nan 1 1 0.5\n2 1 2 2 2 0.5\n");
     expect_error(tmp("nan.dump"), {"nan.dump:10", "position", "not finite"});
-    write_text(tmp("inf.dump"), head + "1 1 1 1 1 0.5\n2 1 2 -inf 2 0.5\n");
+    test::write_file(tmp("inf.dump"), head + "1 1 1 1 1 0.5\n2 1 2 -inf 2 0.5\n");
     expect_error(tmp("inf.dump"), {"inf.dump:11", "position", "not finite"});
-    write_text(tmp("dup.dump"), head + "1 1 1 1 1 0.5\n1 1 2 2 2 0.5\n");
+    test::write_file(tmp("dup.dump"), head + "1 1 1 1 1 0.5\n1 1 2 2 2 0.5\n");
     expect_error(tmp("dup.dump"), {"dup.dump:11", "atom id 1 appears twice"});
-    write_text(tmp("far.dump"), head + "1 1 1e300 1 1 0.5\n2 1 2 2 2 0.5\n");
+    test::write_file(tmp("far.dump"), head + "1 1 1e300 1 1 0.5\n2 1 2 2 2 0.5\n");
     expect_error(tmp("far.dump"), {"far.dump:10", "position x", "outside"});
-    write_text(tmp("rinf.dump"), head + "1 1 1 1 1 inf\n2 1 2 2 2 0.5\n");
+    test::write_file(tmp("rinf.dump"), head + "1 1 1 1 1 inf\n2 1 2 2 2 0.5\n");
     expect_error(tmp("rinf.dump"), {"rinf.dump:10", "radius", "not finite"});
-    write_text(tmp("rhuge.dump"), head + "1 1 1 1 1 1e300\n2 1 2 2 2 0.5\n");
+    test::write_file(tmp("rhuge.dump"), head + "1 1 1 1 1 1e300\n2 1 2 2 2 0.5\n");
     expect_error(tmp("rhuge.dump"), {"cell/L", "largest diameter"});
-    write_text(tmp("zero.dump"), "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n0\n"
-                                 "ITEM: BOX BOUNDS pp pp pp\n0 4\n0 4\n0 4\n"
-                                 "ITEM: ATOMS id type x y z radius\n");
+    test::write_file(tmp("zero.dump"), "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n0\n"
+                                       "ITEM: BOX BOUNDS pp pp pp\n0 4\n0 4\n0 4\n"
+                                       "ITEM: ATOMS id type x y z radius\n");
     expect_error(tmp("zero.dump"), {"no atoms"});
-    write_text(tmp("tinybox.dump"), "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\n"
-                                    "ITEM: BOX BOUNDS pp pp pp\n0 1e-300\n0 4\n0 4\n"
-                                    "ITEM: ATOMS id type x y z radius\n1 1 0 1 1 0.5\n");
+    test::write_file(tmp("tinybox.dump"), "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\n"
+                                          "ITEM: BOX BOUNDS pp pp pp\n0 1e-300\n0 4\n0 4\n"
+                                          "ITEM: ATOMS id type x y z radius\n1 1 0 1 1 0.5\n");
     expect_error(tmp("tinybox.dump"), {"cell/L", "largest diameter"});
 }
 
 // The data and xyz readers refuse a coordinate no periodic image explains, and n = 0.
 TEST(ReadChecks, FarCoordinatesAndEmptyTextFilesAreRefused) {
-    write_text(tmp("far.data"), "title\n\n2 atoms\n1 atom types\n0 4 xlo xhi\n0 4 ylo yhi\n"
-                                "0 4 zlo zhi\n\nAtoms # sphere\n\n1 1 1 1.9 1 1 1\n"
-                                "2 1 1 1.9 2 1e300 2\n");
+    test::write_file(tmp("far.data"), "title\n\n2 atoms\n1 atom types\n0 4 xlo xhi\n0 4 ylo yhi\n"
+                                      "0 4 zlo zhi\n\nAtoms # sphere\n\n1 1 1 1.9 1 1 1\n"
+                                      "2 1 1 1.9 2 1e300 2\n");
     expect_error(tmp("far.data"), {"far.data:12", "y = 1e+300", "outside"});
-    write_text(tmp("far.xyz"), "1\nLattice=\"4 0 0 0 4 0 0 0 4\" Properties=pos:R:3:radius:R:1\n"
-                               "1 -1e299 1 0.5\n");
+    test::write_file(tmp("far.xyz"),
+                     "1\nLattice=\"4 0 0 0 4 0 0 0 4\" Properties=pos:R:3:radius:R:1\n"
+                     "1 -1e299 1 0.5\n");
     expect_error(tmp("far.xyz"), {"far.xyz:3", "position y", "outside"});
-    write_text(tmp("empty.xyz"),
-               "0\nLattice=\"4 0 0 0 4 0 0 0 4\" Properties=pos:R:3:radius:R:1\n");
+    test::write_file(tmp("empty.xyz"),
+                     "0\nLattice=\"4 0 0 0 4 0 0 0 4\" Properties=pos:R:3:radius:R:1\n");
     expect_error(tmp("empty.xyz"), {"n = 0"});
-    write_text(tmp("empty.data"), "title\n\n0 atoms\n1 atom types\n0 4 xlo xhi\n0 4 ylo yhi\n"
-                                  "0 4 zlo zhi\n\nAtoms # sphere\n\n");
+    test::write_file(tmp("empty.data"), "title\n\n0 atoms\n1 atom types\n0 4 xlo xhi\n0 4 ylo yhi\n"
+                                        "0 4 zlo zhi\n\nAtoms # sphere\n\n");
     expect_error(tmp("empty.data"), {"n = 0"});
     // an unwrapped coordinate a few images away is still a periodic image
-    write_text(tmp("unwrapped.xyz"),
-               "1\nLattice=\"4 0 0 0 4 0 0 0 4\" Properties=pos:R:3:radius:R:1\n13 -7 1 0.5\n");
+    test::write_file(
+        tmp("unwrapped.xyz"),
+        "1\nLattice=\"4 0 0 0 4 0 0 0 4\" Properties=pos:R:3:radius:R:1\n13 -7 1 0.5\n");
     EXPECT_EQ(error_of(tmp("unwrapped.xyz")), "");
 }
 
 // Values that would reach undefined behaviour further on: a column count summed into an int,
 // a header count cast from 1e300, a cell so dilute that the neighbour bins overflow.
 TEST(ReadChecks, CountsAndDiluteCellsAreBounded) {
-    write_text(tmp("cols.xyz"), "1\nLattice=\"4 0 0 0 4 0 0 0 4\" "
-                                "Properties=pos:R:3:radius:R:1:junk:R:1099511627776\n1 1 1 0.5\n");
+    test::write_file(tmp("cols.xyz"),
+                     "1\nLattice=\"4 0 0 0 4 0 0 0 4\" "
+                     "Properties=pos:R:3:radius:R:1:junk:R:1099511627776\n1 1 1 0.5\n");
     expect_error(tmp("cols.xyz"), {"cols.xyz:2", "junk", "too many"});
-    write_text(tmp("steps.data"), "title; granpack: steps=1e300\n\n1 atoms\n1 atom types\n"
-                                  "0 4 xlo xhi\n0 4 ylo yhi\n0 4 zlo zhi\n\nAtoms # sphere\n\n"
-                                  "1 1 1 1.9 1 1 1\n");
+    test::write_file(tmp("steps.data"),
+                     "title; granpack: steps=1e300\n\n1 atoms\n1 atom types\n"
+                     "0 4 xlo xhi\n0 4 ylo yhi\n0 4 zlo zhi\n\nAtoms # sphere\n\n"
+                     "1 1 1 1.9 1 1 1\n");
     expect_error(tmp("steps.data"), {"steps.data", "steps", "not a count"});
-    write_text(tmp("dilute.xyz"), "1\nLattice=\"1e5 0 0 0 1e5 0 0 0 1e5\" "
-                                  "Properties=pos:R:3:radius:R:1\n1 1 1 0.5\n");
+    test::write_file(tmp("dilute.xyz"), "1\nLattice=\"1e5 0 0 0 1e5 0 0 0 1e5\" "
+                                        "Properties=pos:R:3:radius:R:1\n1 1 1 0.5\n");
     expect_error(tmp("dilute.xyz"), {"cell/L", "too dilute"});
 }
 

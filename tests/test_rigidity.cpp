@@ -5,6 +5,8 @@
 #include "rigidity/networks.hpp"
 #include "rigidity/rigidity.hpp"
 
+#include "fixtures.hpp"
+
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
@@ -13,50 +15,6 @@
 #include <vector>
 
 namespace granpack::rigidity {
-
-/// A compressed random packing: random centres at solid fraction phi, overlaps relaxed by
-/// gradient descent on the harmonic overlap energy (a jammed, disordered contact network),
-/// radii uniform in [0.45, 0.55] a.
-Packing relaxed_random_packing(int n, double phi, double mu, std::uint64_t seed) {
-    Packing p;
-    p.material.mu = mu;
-    std::mt19937_64 rng(seed);
-    std::uniform_real_distribution<double> u(0.0, 1.0);
-    for (int i = 0; i < n; ++i)
-        p.R.push_back(0.45 + 0.1 * u(rng));
-    p.cell.L = Vec3::Constant(std::cbrt(p.solid_volume() / phi));
-    for (int i = 0; i < n; ++i)
-        p.r.push_back(Vec3(u(rng), u(rng), u(rng)).cwiseProduct(p.cell.L));
-    p.v.assign(n, Vec3::Zero());
-    p.omega.assign(n, Vec3::Zero());
-    std::vector<Vec3> grad(n);
-    // Steepest descent; the step stays below 2 / (largest Hessian eigenvalue ~ z) for stability.
-    for (int it = 0; it < 20000; ++it) {
-        std::fill(grad.begin(), grad.end(), Vec3::Zero());
-        for (int i = 0; i < n; ++i)
-            for (int j = i + 1; j < n; ++j) {
-                const Vec3 d = p.cell.branch(p.r[i], p.r[j]);
-                const double r = d.norm(), h = p.R[i] + p.R[j] - r;
-                if (h <= 0.0) continue;
-                grad[i] += h * d / r;
-                grad[j] -= h * d / r;
-            }
-        double gmax = 0.0;
-        for (int i = 0; i < n; ++i) {
-            p.r[i] = p.cell.wrap(p.r[i] + 0.05 * grad[i]);
-            gmax = std::max(gmax, grad[i].norm());
-        }
-        if (gmax < 1e-12) break; // balanced: a local minimum of the overlap energy
-    }
-    contact::contacts_from_overlaps(p);
-    if (mu > 0.0) // some tangential forces, only used by the stiffness
-        for (auto& c : p.contacts) {
-            Vec3 t1, t2;
-            tangent_basis(contact_geometry(p, c).n, t1, t2);
-            c.T = 0.2 * c.N * (u(rng) * t1 + (u(rng) - 0.5) * t2);
-        }
-    return p;
-}
 
 namespace {
 
@@ -207,7 +165,7 @@ TEST(RigidityFramework, SparseRanksMatchDenseSvdOnRandomPackings) {
     for (std::uint64_t seed = 1; seed <= 3; ++seed)
         for (double mu : {0.0, 0.3}) {
             std::vector<Packing> ps;
-            ps.push_back(relaxed_random_packing(64, 0.70, mu, seed));
+            ps.push_back(test::relaxed_random_packing(64, 0.70, mu, seed));
             // Diluted, jittered FCC (n = 108): rattlers, divalent spheres, floppy clusters.
             ps.push_back(fcc_network(3, 1e-2, 3e-3, mu == 0.0 ? 0.55 : 0.4, mu, 39000.0, seed));
             for (const Packing& p : ps) {

@@ -13,9 +13,6 @@
 
 namespace granpack::rigidity {
 
-Packing relaxed_random_packing(int n, double phi, double mu,
-                               std::uint64_t seed); // test_rigidity.cpp
-
 namespace {
 
 using Vec6 = Eigen::Matrix<double, 6, 1>;
@@ -170,7 +167,7 @@ Eigen::VectorXd law_forces6(const Packing& p, const Framework& f, const Eigen::V
 
 TEST(RigidityModuli, SixStrainStiffnessMatchesFiniteDifferenceOfTheLaw) {
     for (double mu : {0.0, 0.3}) {
-        const Packing p = relaxed_random_packing(40, 0.70, mu, 11);
+        const Packing p = test::relaxed_random_packing(40, 0.70, mu, 11);
         const Framework f = whole_framework(p);
         const int m = f.columns - 3;
         const SparseMatrix G = rigidity_matrix6(p, f);

@@ -13,9 +13,6 @@
 
 namespace granpack::rigidity {
 
-Packing relaxed_random_packing(int n, double phi, double mu,
-                               std::uint64_t seed); // test_rigidity.cpp
-
 namespace {
 
 /// Generalised contact forces (forces on u~, moments on dtheta, -sum F_a r_a on eps_a) after
@@ -78,7 +75,7 @@ void check_against_law(const Packing& p, std::uint64_t seed) {
 } // namespace
 
 TEST(RigidityStiffness, GeometricStiffnessMatchesFiniteDifferenceFrictionless) {
-    const Packing p = relaxed_random_packing(40, 0.70, 0.0, 5);
+    const Packing p = test::relaxed_random_packing(40, 0.70, 0.0, 5);
     check_against_law(p, 1);
     // Frictionless K2 is symmetric except where the strains meet the translations: there the
     // change of the lever r_ij in -sum F_a r_a leaves, per sphere s and axis a, the net contact
@@ -109,7 +106,7 @@ TEST(RigidityStiffness, GeometricStiffnessMatchesFiniteDifferenceFrictionless) {
 }
 
 TEST(RigidityStiffness, GeometricStiffnessMatchesFiniteDifferenceFrictional) {
-    const Packing p = relaxed_random_packing(40, 0.70, 0.3, 6);
+    const Packing p = test::relaxed_random_packing(40, 0.70, 0.3, 6);
     check_against_law(p, 2);
     const SparseMatrix K2 = geometric_stiffness(p, whole_framework(p));
     // n T / r and the pivoting terms make K2 non-symmetric with friction.

@@ -10,6 +10,8 @@
 #include "study/sensitivity.hpp"
 #include "study/study.hpp"
 
+#include "fixtures.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -26,8 +28,7 @@ namespace fs = std::filesystem;
 namespace {
 
 fs::path fresh_dir(const std::string& name) {
-    const fs::path d =
-        fs::temp_directory_path() / ("granpack_test_study_" + std::to_string(::getpid())) / name;
+    const fs::path d = test::scratch_dir("study") / name;
     fs::remove_all(d);
     fs::create_directories(d);
     return d;

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# Bad-input suite (issue 16): hostile inputs fed to the granpack binary. Each case must exit 2
+# Bad-input suite: hostile inputs fed to the granpack binary. Each case must exit 2
 # within 30 s, name the input file and the field in its message, not crash (no signal, no
 # sanitizer report) and leave a pre-existing output file byte for byte as it was.
-# Cases listed in KNOWN_FAILING.txt (defects owned by other parts of issue 16) are skipped and
+# Cases listed in KNOWN_FAILING.txt (defects owned by other layers) are skipped and
 # reported. Usage: run.sh GRANPACK_BINARY [CASE_REGEX]
 set -uo pipefail
 G="$(realpath "$1")"
@@ -177,7 +177,7 @@ case_ xyz_R_inf R_inf.xyz radius -- convert R_inf.xyz out.h5
 case_ xyz_lattice_inf lattice_inf.xyz "lattice component" -- convert lattice_inf.xyz out.h5
 case_ xyz_lattice_tiny lattice_tiny.xyz "Lattice [0, 1e-300]" -- convert lattice_tiny.xyz out.h5
 case_ xyz_vel_nan vel_nan.xyz velocity -- convert vel_nan.xyz out.h5
-# ---- outputs, recipes and options (defects 3, 4, 5, 6, 8, 9: mostly other parts of issue 16)
+# ---- outputs, recipes and options (mostly defects of other layers)
 # a prepared packing, made only when a case that needs it is not known to fail
 if { ! is_known out_equals_input && [[ out_equals_input =~ $FILTER ]]; } ||
    { ! is_known opt_from_n_mismatch && [[ opt_from_n_mismatch =~ $FILTER ]]; }; then
@@ -204,7 +204,7 @@ printf 'name = "bad\n' >recipe_syntax.toml
 case_ recipe_syntax recipe_syntax.toml "recipe_syntax.toml:1" -- prepare recipe_syntax.toml --n 108 --out out.h5 -q
 printf 'name = "bad"\n[[stage]]\nkind = "teleport"\n' >recipe_unknown_stage.toml
 case_ recipe_unknown_stage recipe_unknown_stage.toml teleport -- prepare recipe_unknown_stage.toml --n 108 --out out.h5 -q
-# pressure_path (issue 14): a negative pressure, an empty list, no list; line 5 is the list.
+# pressure_path: a negative pressure, an empty list, no list; line 5 is the list.
 for pcase in "negative:[10, -3, 10]" "empty:[]" "string:\"10\""; do
   pname=${pcase%%:*} plist=${pcase#*:}
   printf 'name = "bad"\nsource = "A"\n[[stage]]\nkind = "pressure_path"\npressures = %s\n' "$plist" >"recipe_path_$pname.toml"

@@ -85,7 +85,7 @@ def main():
     check(list(qc["pairs"][0]) == [1, 3] and qc["tangential_force"][0][0] == -1.0,
           "set_contacts stores i < j with T flipped")
 
-    # Packings made in Python are checked where they enter, as files are (issue 16).
+    # Packings made in Python are checked where they enter, as files are.
     nan_q = p.copy()
     r = nan_q.positions
     r[3, 0] = np.nan
