@@ -14,3 +14,9 @@ granpack_add_test(test_pressure_path ${CMAKE_CURRENT_SOURCE_DIR}/test_pressure_p
                   LIBS granpack_protocol granpack_io)
 granpack_add_test(test_moduli_check ${CMAKE_CURRENT_SOURCE_DIR}/test_moduli_check.cpp
                   LIBS granpack_protocol)
+# The generated documentation (docs/PARAMETERS.md, docs/STAGES.md): the Docs.* tests of
+# test_recipe compare the files with it; scripts/regen_docs.sh builds and runs this tool,
+# which rewrites them.
+add_executable(regen_docs ${CMAKE_CURRENT_SOURCE_DIR}/regen_docs.cpp)
+target_link_libraries(regen_docs PRIVATE granpack_protocol)
+target_compile_definitions(regen_docs PRIVATE GRANPACK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -5,6 +5,9 @@
 #include "protocol/recipe.hpp"
 #include "protocol/stage.hpp"
 
+#include "fixtures.hpp"
+#include "generated_docs.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -207,52 +210,21 @@ TEST(Parameters, EveryParameterHasAFlagOrIsTheState) {
 
 namespace {
 
-std::string read_text(const std::string& path) {
-    std::ifstream in(path);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-/// docs/NAME must equal the generated text; GRANPACK_UPDATE_DOCS=1 rewrites it.
-void check_doc(const std::string& name, const std::string& generated) {
-    const std::string path = std::string(GRANPACK_SOURCE_DIR) + "/docs/" + name;
-    if (std::getenv("GRANPACK_UPDATE_DOCS")) {
-        std::ofstream(path) << generated;
-        return;
-    }
-    EXPECT_EQ(read_text(path), generated)
-        << path << " is out of date: run GRANPACK_UPDATE_DOCS=1 build/tests/test_recipe";
+/// docs/NAME must equal the text generated from the code; the test only reads the tree.
+void check_doc(const test::GeneratedDoc& doc) {
+    const std::string path = std::string(GRANPACK_SOURCE_DIR) + "/docs/" + doc.name;
+    EXPECT_EQ(test::file_text(path), doc.text)
+        << path << " is out of date: run " << test::kRegenDocsCommand << " and commit it";
 }
 
 } // namespace
 
 TEST(Docs, ParametersTableIsGenerated) {
-    check_doc(
-        "PARAMETERS.md",
-        "# Run parameters\n\n"
-        "Generated from `src/protocol/parameters.def` (the test `Docs.ParametersTableIsGenerated`"
-        " checks this file against it; `GRANPACK_UPDATE_DOCS=1 build/tests/test_recipe` "
-        "rewrites it). A recipe's `[parameters]` table, the options of `granpack prepare` "
-        "and the keywords of the Python `run_recipe`, `equilibrate` and `recipe_defaults` "
-        "are these. Accepted values are intervals; a closed end at inf accepts inf "
-        "itself (written `\"inf\"` in a recipe, `inf` on the command line). A stage may "
-        "override the parameters of the scopes it lists (docs/STAGES.md); giving `P_kPa` "
-        "without `kappa` resets `kappa` to the glass value at the new pressure. "
-        "Parameters carried to a source are the run-wide numerics that a source state "
-        "prepared for this run (C's A, B's D) takes from the run; the source keeps its "
-        "own material and loading.\n\n" +
-            protocol::parameters_markdown());
+    check_doc(test::parameters_doc());
 }
 
 TEST(Docs, StagesTableIsGenerated) {
-    check_doc("STAGES.md",
-              "# Stage kinds\n\n"
-              "Generated from `src/protocol/stages/*.cpp` (the test `Docs.StagesTableIsGenerated` "
-              "checks this file against them). A recipe is a list of `[[stage]]` tables, each "
-              "with its `kind` and the fields below; all fields are reals. Adding a stage kind "
-              "is adding one file `src/protocol/stages/KIND.cpp`.\n\n" +
-                  protocol::stages_markdown());
+    check_doc(test::stages_doc());
 }
 
 TEST(Stages, RegistryHasEveryKindAndChecksFields) {
