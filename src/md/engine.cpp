@@ -1,22 +1,15 @@
+// The serial physics of Engine (engine.hpp): one step, top to bottom (run, step_one), and its
+// parts in that order: drift of the cell and of the spheres, the list's rebuild check, the
+// forces (pass 1, the touching test, and pass 2, the contact law), the kick, the cell's update.
+// The loops with vector versions are the scalar ones of Engine::Kernels, the reference those
+// give the same bits as (engine_kernels.cpp picks them); the threads' step runs the same parts
+// (engine_threads.cpp).
 #include "md/engine.hpp"
 
-#include "md/integrate.hpp"
-#include "md/touching.hpp"
-
-#include <omp.h>
-#if defined(__x86_64__)
-#include <immintrin.h>
-#endif
-
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <exception>
-#include <memory>
+#include <limits>
 #include <stdexcept>
-#include <string>
-#include <thread>
-#include <type_traits>
 #include <utility>
 
 namespace granpack::md {
@@ -31,6 +24,18 @@ namespace {
 #define GRANPACK_CHUNK 32
 #endif
 constexpr int kChunk = GRANPACK_CHUNK;
+
+/// The branch vector of the nearest image, as pass 1 computes it (touching.hpp: the vector
+/// pass gives the same bits).
+inline Vec3 nearest_image(Vec3 d, const Vec3& L, const Vec3& half) {
+    for (int a = 0; a < 3; ++a) { // rare and well predicted: pairs across the boundary
+        if (d[a] > half[a])
+            d[a] -= L[a];
+        else if (d[a] < -half[a])
+            d[a] += L[a];
+    }
+    return d;
+}
 } // namespace
 
 double time_step(const Packing& p, double factor) {
@@ -56,6 +61,7 @@ Engine::Engine(Packing& p, const Options& o, Modes modes)
         throw std::invalid_argument("Engine: frozen and external_force need one entry per sphere");
     law_ = contact::Law::from(p.material);
     isa_ = contact::kernel_isa();
+    choose_kernels();
     dt_ = o.dt > 0.0 ? o.dt : time_step(p, o.dt_factor);
     double mass = 0.0;
     for (std::size_t i = 0; i < n; ++i)
@@ -94,6 +100,133 @@ void Engine::freeze(std::size_t i) {
     make_lazy_histories(); // a pair of two frozen spheres keeps its history as it is now
     if (modes_.frozen.empty()) modes_.frozen.assign(p_.size(), 0);
     modes_.frozen.at(i) = 1;
+    choose_kernels(); // the vector loops skip no sphere: the scalar ones from now on
+}
+
+void Engine::choose_kernels() {
+    kernels_ = Kernels::choose(isa_, !modes_.frozen.empty(), !modes_.external_force.empty());
+}
+
+void Engine::run(long steps) {
+    if (opt_.threads > 1) {
+        run_threads(steps);
+        return;
+    }
+    per_thread_.assign(1, PerThread{std::numeric_limits<double>::infinity()});
+    for (long s = 0; s < steps; ++s)
+        step_one();
+}
+
+void Engine::step_one() {
+    // One thread; run_threads() runs the same parts, each thread on its own spheres and rows.
+    const int n = static_cast<int>(p_.size());
+    const Vec3 ratio = drift_cell();
+    const double vmax2 = kernels_.drift(spheres(), 0, n, ratio, p_.cell.L, dt_);
+    if (rebuild_due(0, 0, n, ratio, vmax2)) rebuild_list();
+    compute_forces();
+    Eigen::Matrix3d mvv = Eigen::Matrix3d::Zero();
+    kernels_.kick(spheres(), 0, n, mvv);
+    update_cell(mvv);
+}
+
+// The drift.
+
+Vec3 Engine::drift_cell() {
+    // L += dt L'; the spheres' positions and velocities scale with the cell (Kernels::drift).
+    Vec3 ratio(1.0, 1.0, 1.0);
+    if (opt_.stress_control) {
+        Cell& cell = p_.cell;
+        const Vec3 Lnew = cell.L + dt_ * cell.Ldot;
+        ratio = Lnew.cwiseQuotient(cell.L);
+        cell.L = Lnew;
+    }
+    return ratio;
+}
+
+double Engine::Kernels::drift_scalar(const Spheres& s, int i0, int i1, const Vec3& ratio,
+                                     const Vec3& cell_L, double dt) {
+    // s += dt s'. In physical storage r = L s and v = L s'. The cell and the arrays are read into
+    // locals once: the stores into r and v could otherwise alias them, and the compiler would read
+    // them again for every sphere (the same operations, the same bits).
+    const Vec3 L = cell_L;
+    Vec3* r = s.r;
+    Vec3* v = s.v;
+    const char* frozen = s.frozen;
+    double vmax2 = 0.0;
+    for (int i = i0; i < i1; ++i) {
+        if (frozen != nullptr && frozen[i]) {
+            r[i] = ratio.cwiseProduct(r[i]);
+            continue;
+        }
+        const Vec3 vi = v[i];
+        vmax2 = std::max(vmax2, vi.squaredNorm());
+        Vec3 ri = ratio.cwiseProduct(r[i] + dt * vi);
+        for (int a = 0; a < 3; ++a) {
+            if (ri[a] >= L[a])
+                ri[a] -= L[a];
+            else if (ri[a] < 0.0)
+                ri[a] += L[a];
+        }
+        r[i] = ri;
+        v[i] = ratio.cwiseProduct(vi);
+    }
+    return vmax2;
+}
+
+// The rebuild check.
+
+bool Engine::rebuild_due(int t, int i0, int i1, const Vec3& ratio, double vmax2) {
+    // The displacement D = L (s - s0) of a sphere becomes ratio (D + dt v) in a step (the drift:
+    // scaled positions move by dt v / L, and the new cell measures them), so |D| grows at most
+    // to max(ratio) (|D| + dt |v|). The relative and absolute margins cover the round-off of
+    // the positions' scaling (~1e-15 a a step) and of this bound; a NaN goes to the exact test.
+    double& bound = per_thread_[t].disp_bound;
+    const double stretch = std::max({ratio[0], ratio[1], ratio[2]});
+    bound = stretch * (bound + dt_ * std::sqrt(vmax2)) * (1.0 + 1e-10) + 1e-13;
+    if (bound <= list_.allowed_displacement(p_.cell, p_.size())) return false;
+    double largest2 = 0.0;
+    if (list_.needs_rebuild(p_.cell, p_.r, i0, i1, &largest2)) return true;
+    bound = std::sqrt(largest2) * (1.0 + 1e-10) + 1e-13;
+    return false;
+}
+
+void Engine::rebuild_list() {
+    list_.build(p_.cell, p_.r, p_.R, opt_.skin, &active_);
+    after_build();
+}
+
+void Engine::after_build() {
+    // Every sphere is where the list was built: no displacement since (rebuild_due).
+    for (PerThread& pt : per_thread_)
+        pt.disp_bound = 0.0;
+    const std::size_t np = list_.pairs();
+    pair_row_.resize(np);
+    for (std::size_t i = 0; i + 1 < list_.start.size(); ++i)
+        std::fill(pair_row_.begin() + list_.start[i], pair_row_.begin() + list_.start[i + 1],
+                  static_cast<int>(i));
+    if (opt_.threads > 1)
+        after_build_threads();
+    else
+        touching_[0].reserve(static_cast<int>(np));
+}
+
+// The forces.
+
+void Engine::compute_forces() {
+    // One thread; run_threads() runs the same passes inside its parallel region.
+    for (auto& b : virial_blocks_)
+        b.setZero();
+    std::fill(force_.begin(), force_.end(), Vec3::Zero());
+    std::fill(torque_.begin(), torque_.end(), Vec3::Zero());
+    const int n = static_cast<int>(p_.size());
+    const PairSet all = list_pairs();
+    find_touching(all, 0, list_.start[n], touching_[0]);
+    if (law_.mu > 0.0)
+        contact_pass<false, true>(all, touching_[0], n);
+    else
+        contact_pass<false, false>(all, touching_[0], n);
+    virial_.setZero();
+    add_virial_blocks(0, static_cast<int>(virial_blocks_.size()), virial_);
 }
 
 void Engine::Touching::reserve(int pairs) {
@@ -108,149 +241,27 @@ Engine::PairSet Engine::list_pairs() {
     return {list_.nbr.data(), pair_row_.data(), active_.data(), list_.hist.data()};
 }
 
-void Engine::after_build() {
-    // Every sphere is where the list was built: no displacement since (rebuild_due).
-    for (PerThread& pt : per_thread_)
-        pt.disp_bound = 0.0;
-    const std::size_t np = list_.pairs();
-    pair_row_.resize(np);
-    for (std::size_t i = 0; i + 1 < list_.start.size(); ++i)
-        std::fill(pair_row_.begin() + list_.start[i], pair_row_.begin() + list_.start[i + 1],
-                  static_cast<int>(i));
-    partition();
-    if (opt_.threads == 1) {
-        touching_[0].reserve(static_cast<int>(np));
-        return;
-    }
-    assign_imports();
-    for (std::size_t t = 0; t < touching_.size(); ++t) {
-        const int* start = list_.start.data();
-        touching_[t].reserve(start[split_[t]] - start[bounds_[t]]);
-        touching_b_[t].reserve(start[bounds_[t + 1]] - start[split_[t]]);
-        touching_imp_[t].reserve(static_cast<int>(imports_[t].nbr.size()));
-    }
-}
-
-void Engine::partition() {
-    // Equal work per thread, with the boundaries on whole virial blocks so that the virial's
-    // summation order does not depend on them. The work of a listed pair is its touching test,
-    // and the contact law if it touched at the last evaluation (active_): in relative units of
-    // the dense benchmark's phase timers (docs/PERFORMANCE.md, session 15), 1 and 9 for a row's
-    // own pair, 1.5 and 9.5 for an imported one (its i is farther in memory; 1 and 8-9 when the
-    // two cores are close, 1.8 and 11 when far). Which pairs a thread imports depends on the
-    // boundaries: they are set once without imports, then again with each pair that crosses one
-    // of those boundaries counted at its j as well.
-    const int nt = std::max(1, opt_.threads);
-    const int n = static_cast<int>(p_.size());
-    bounds_.assign(nt + 1, n);
-    bounds_[0] = 0;
-    if (nt == 1) return;
-    std::vector<double> own(n, 0.0), cost(n + 1, 0.0); // cost[i]: the work of spheres [0, i)
-    for (int i = 0; i < n; ++i)
-        for (int k = list_.start[i]; k < list_.start[i + 1]; ++k)
-            own[i] += active_[k] != 0 ? 10.0 : 1.0;
-    auto place = [&](const std::vector<double>& extra) {
-        for (int i = 0; i < n; ++i)
-            cost[i + 1] = cost[i] + own[i] + extra[i];
-        bounds_.assign(nt + 1, n);
-        bounds_[0] = 0;
-        int t = 1;
-        for (int i = 0; i < n && t < nt; i += kVirialBlock)
-            if (cost[i] >= cost[n] * t / nt) bounds_[t++] = i;
-    };
-    std::vector<double> extra(n, 0.0);
-    place(extra);
-    const std::vector<int> owner = owners();
-    for (std::size_t k = 0; k < list_.pairs(); ++k)
-        if (owner[pair_row_[k]] != owner[list_.nbr[k]])
-            extra[list_.nbr[k]] += active_[k] != 0 ? 11.0 : 1.5;
-    place(extra);
-}
-
-std::vector<int> Engine::owners() const {
-    std::vector<int> owner(p_.size());
-    for (std::size_t t = 0; t + 1 < bounds_.size(); ++t)
-        std::fill(owner.begin() + bounds_[t], owner.begin() + bounds_[t + 1], static_cast<int>(t));
-    return owner;
-}
-
-void Engine::assign_imports() {
-    const int n = static_cast<int>(p_.size());
-    const int nt = std::max(1, opt_.threads);
-    const std::vector<int> owner = owners();
-    imports_.assign(nt, {});
-    shared_runs_.assign(nt, {});
-    split_.assign(nt, 0);
-    std::vector<char> read_by_other(n, 0); // some other thread reads the sphere
-    for (int t = 0; t < nt; ++t) {
-        // Its imported pairs: rows of lower threads, j its own, in list order.
-        Imports& im = imports_[t];
-        for (int k = 0; k < list_.start[bounds_[t]]; ++k)
-            if (owner[list_.nbr[k]] == t) {
-                im.nbr.push_back(list_.nbr[k]);
-                im.row.push_back(pair_row_[k]);
-                im.active.push_back(active_[k]);
-                im.hist.push_back(list_.hist[k]);
-            }
-        // The spheres it reads of other threads: its rows' j of higher threads, its imported
-        // pairs' i.
-        for (int k = list_.start[bounds_[t]]; k < list_.start[bounds_[t + 1]]; ++k)
-            if (owner[list_.nbr[k]] != t) read_by_other[list_.nbr[k]] = 1;
-        for (const int i : im.row)
-            read_by_other[i] = 1;
-        // The split of its rows: the middle block boundary (touching_b_ is found first).
-        const int a = bounds_[t], b = bounds_[t + 1];
-        split_[t] = std::min(b, a + (b - a) / 2 / kVirialBlock * kVirialBlock);
-    }
-    for (int t = 0; t < nt; ++t)
-        for (int s = bounds_[t]; s < bounds_[t + 1]; ++s) {
-            if (read_by_other[s] == 0) continue;
-            int e = s + 1;
-            while (e < bounds_[t + 1] && read_by_other[e] != 0)
-                ++e;
-            shared_runs_[t].push_back({s, e});
-            s = e;
-        }
-}
-
-namespace {
-/// The branch vector of the nearest image, as pass 1 computes it (touching.hpp: the vector
-/// pass gives the same bits).
-inline Vec3 nearest_image(Vec3 d, const Vec3& L, const Vec3& half) {
-    for (int a = 0; a < 3; ++a) { // rare and well predicted: pairs across the boundary
-        if (d[a] > half[a])
-            d[a] -= L[a];
-        else if (d[a] < -half[a])
-            d[a] += L[a];
-    }
-    return d;
-}
-} // namespace
-
-void Engine::make_lazy_histories() {
-    // The frictionless pass writes no history (kLazy): T is zero and n, h, sqrt h are those of
-    // the geometry of the last evaluation, i.e. of the positions now (nothing moved since), by
-    // the same operations as the kernel (contact::geometry: the same bits).
-    const Vec3 L = p_.cell.L, half = 0.5 * L;
-    for (std::size_t k = 0; k < active_.size(); ++k) {
-        if (active_[k] != kLazy) continue;
-        const int i = pair_row_[k], j = list_.nbr[k];
-        const Vec3 d = nearest_image(p_.r[j] - p_.r[i], L, half);
-        // (m_eff and sqrt R* enter only K_N and the viscosity, not read here.)
-        const contact::Geometry g = contact::geometry(law_, d, p_.R[i] + p_.R[j], 1.0, 1.0);
-        contact::History& hk = list_.hist[k];
-        hk.T = Vec3::Zero();
-        hk.n = g.n;
-        hk.h = g.h;
-        hk.sqrt_h = g.sqrt_h;
-        active_[k] = kLive;
-    }
+Engine::TouchingInput Engine::touching_input() const {
+    const double* R = p_.R.data();
+    return {p_.r.data(),
+            static_cast<int>(p_.size()),
+            R,
+            mono_ ? R[0] + R[0] : 0.0,
+            p_.cell.L,
+            0.5 * p_.cell.L,
+            modes_.frozen.empty() ? nullptr : modes_.frozen.data(),
+            !modes_.no_new_contacts};
 }
 
 void Engine::find_touching(const PairSet& ps, int k0, int k1, Touching& buf) {
-    const Vec3 L = p_.cell.L, half = 0.5 * L;
-    const Vec3* r = p_.r.data();
-    const double* R = p_.R.data();
+    kernels_.touching(touching_input(), ps, k0, k1, buf);
+}
+
+void Engine::Kernels::touching_scalar(const TouchingInput& in, const PairSet& ps, int k0, int k1,
+                                      Touching& buf) {
+    const Vec3 L = in.L, half = in.half;
+    const Vec3* r = in.r;
+    const double* R = in.R;
     const int* nbr = ps.nbr;
     const int* row = ps.row;
     int* bk = buf.k.data();
@@ -259,32 +270,8 @@ void Engine::find_touching(const PairSet& ps, int k0, int k1, Touching& buf) {
     unsigned char* active = ps.active;
     // Pairs of two frozen spheres move nothing: they are not evaluated, and their histories
     // are kept as they were (their geometry cannot change).
-    const char* fz = modes_.frozen.empty() ? nullptr : modes_.frozen.data();
-    const bool allow_new = !modes_.no_new_contacts;
-#if defined(__x86_64__)
-    if (isa_ == contact::Isa::avx512 && fz == nullptr) {
-        // 8 pairs per instruction, the same touching set and branch vectors (touching.hpp).
-        touching_detail::Input in{reinterpret_cast<const double*>(p_.r.data()),
-                                  static_cast<int>(p_.size()),
-                                  R,
-                                  mono_ ? R[0] + R[0] : 0.0,
-                                  nbr,
-                                  row,
-                                  active,
-                                  {L[0], L[1], L[2]},
-                                  {half[0], half[1], half[2]},
-                                  allow_new};
-        int n_opened = 0;
-        buf.count = touching_detail::run_avx512(in, k0, k1, bk, bi, bx, by, bz, buf.opened.data(),
-                                                &n_opened);
-        for (int u = 0; u < n_opened; ++u) { // rare: contacts that opened
-            const int k = buf.opened[u];
-            ps.hist[k] = contact::History{};
-            active[k] = 0;
-        }
-        return;
-    }
-#endif
+    const char* fz = in.frozen;
+    const bool allow_new = in.allow_new;
     int m = 0;
     for (int k = k0; k < k1; ++k) {
         const int i = row[k], j = nbr[k];
@@ -371,7 +358,7 @@ void Engine::contact_pass(const PairSet& ps, Touching& buf, int j_end) {
             meff[m] = me;
             sqrt_Rstar[m] = sr;
         }
-        contact::evaluate_lanes(isa_, law_, dt_, ln, nc);
+        contact::evaluate_lanes(kernels_.lanes, law_, dt_, ln, nc);
         // Write back in pair order: histories, then forces exactly as the scalar loop added
         // them (engine.hpp: the summation order per sphere is part of the results' bits).
         for (int m = 0; m < nc; ++m) {
@@ -445,132 +432,34 @@ void Engine::contact_pass(const PairSet& ps, Touching& buf, int j_end) {
     if (!Imported && count > 0) virial_blocks_[block] = W;
 }
 
-namespace {
-/// Asks for the cache line of p for writing (PREFETCHW; a no-op on x86-64 CPUs without it).
-inline void prefetch_write(const void* p) {
-#if defined(__x86_64__)
-    asm volatile("prefetchw %0" : : "m"(*static_cast<const char*>(p)));
-#else
-    (void)p;
-#endif
-}
-
-} // namespace
-
-void Engine::prefetch_shared_for_write(int t, bool positions) const {
-    // Thread t's spheres that other threads read in their pair passes: their lines of r, v
-    // (drift) and of v, omega (kick) are in the readers' caches too. Asked for writing all at
-    // once, the lines' ownership moves in parallel instead of one store at a time.
-    const Vec3* r = p_.r.data();
-    const Vec3* v = p_.v.data();
-    const Vec3* w = p_.omega.data();
-    for (const auto& [i0, i1] : shared_runs_[t])
-        for (int i = i0; i < i1 + 2; i += 2) {
-            const int j = std::min(i, i1 - 1);
-            if (positions) prefetch_write(r + j);
-            prefetch_write(v + j);
-            if (!positions) prefetch_write(w + j);
-        }
-}
-
-void Engine::compute_forces() {
-    // One thread; run_threads() runs the same passes inside its parallel region.
-    for (auto& b : virial_blocks_)
-        b.setZero();
-    std::fill(force_.begin(), force_.end(), Vec3::Zero());
-    std::fill(torque_.begin(), torque_.end(), Vec3::Zero());
-    const int n = static_cast<int>(p_.size());
-    const PairSet all = list_pairs();
-    find_touching(all, 0, list_.start[n], touching_[0]);
-    if (law_.mu > 0.0)
-        contact_pass<false, true>(all, touching_[0], n);
-    else
-        contact_pass<false, false>(all, touching_[0], n);
-    virial_.setZero();
-    add_virial_blocks(0, static_cast<int>(virial_blocks_.size()), virial_);
-}
+// compute_forces() runs the one-thread variants, run_threads() all four.
+template void Engine::contact_pass<false, false>(const PairSet&, Touching&, int);
+template void Engine::contact_pass<false, true>(const PairSet&, Touching&, int);
+template void Engine::contact_pass<true, false>(const PairSet&, Touching&, int);
+template void Engine::contact_pass<true, true>(const PairSet&, Touching&, int);
 
 void Engine::add_virial_blocks(int b0, int b1, Eigen::Matrix3d& W) const {
     for (int b = b0; b < b1; ++b)
         W += virial_blocks_[b];
 }
 
-Vec3 Engine::drift_cell() {
-    // L += dt L'; the spheres' positions and velocities scale with the cell (drift()).
-    Vec3 ratio(1.0, 1.0, 1.0);
-    if (opt_.stress_control) {
-        Cell& cell = p_.cell;
-        const Vec3 Lnew = cell.L + dt_ * cell.Ldot;
-        ratio = Lnew.cwiseQuotient(cell.L);
-        cell.L = Lnew;
-    }
-    return ratio;
-}
+// The kick.
 
-double Engine::drift(int i0, int i1, const Vec3& ratio) {
-    // s += dt s'. In physical storage r = L s and v = L s'. The cell, dt and the arrays are read
-    // into locals once: the stores into r and v could otherwise alias them, and the compiler would
-    // read them again for every sphere (the same operations, the same bits).
-    const Vec3 L = p_.cell.L;
-    const double dt = dt_;
-    Vec3* r = p_.r.data();
-    Vec3* v = p_.v.data();
-    const char* frozen = modes_.frozen.empty() ? nullptr : modes_.frozen.data();
-#if defined(__x86_64__)
-    if (isa_ == contact::Isa::avx512 && frozen == nullptr) // 8 spheres per instruction
-        return integrate_detail::drift_avx512(reinterpret_cast<double*>(r + i0),
-                                              reinterpret_cast<double*>(v + i0), i1 - i0,
-                                              ratio.data(), L.data(), dt);
-#endif
-    double vmax2 = 0.0;
-    for (int i = i0; i < i1; ++i) {
-        if (frozen != nullptr && frozen[i]) {
-            r[i] = ratio.cwiseProduct(r[i]);
-            continue;
-        }
-        const Vec3 vi = v[i];
-        vmax2 = std::max(vmax2, vi.squaredNorm());
-        Vec3 ri = ratio.cwiseProduct(r[i] + dt * vi);
-        for (int a = 0; a < 3; ++a) {
-            if (ri[a] >= L[a])
-                ri[a] -= L[a];
-            else if (ri[a] < 0.0)
-                ri[a] += L[a];
-        }
-        r[i] = ri;
-        v[i] = ratio.cwiseProduct(vi);
-    }
-    return vmax2;
-}
-
-bool Engine::rebuild_due(int t, int i0, int i1, const Vec3& ratio, double vmax2) {
-    // The displacement D = L (s - s0) of a sphere becomes ratio (D + dt v) in a step (drift():
-    // scaled positions move by dt v / L, and the new cell measures them), so |D| grows at most
-    // to max(ratio) (|D| + dt |v|). The relative and absolute margins cover the round-off of
-    // the positions' scaling (~1e-15 a a step) and of this bound; a NaN goes to the exact test.
-    double& bound = per_thread_[t].disp_bound;
-    const double stretch = std::max({ratio[0], ratio[1], ratio[2]});
-    bound = stretch * (bound + dt_ * std::sqrt(vmax2)) * (1.0 + 1e-10) + 1e-13;
-    if (bound <= list_.allowed_displacement(p_.cell, p_.size())) return false;
-    double largest2 = 0.0;
-    if (list_.needs_rebuild(p_.cell, p_.r, i0, i1, &largest2)) return true;
-    bound = std::sqrt(largest2) * (1.0 + 1e-10) + 1e-13;
-    return false;
-}
-
-Engine::KickArrays Engine::kick_arrays() {
-    // Locals, not members, in the loops (drift(): stores could alias them).
-    return {p_.v.data(),
+Engine::Spheres Engine::spheres() {
+    return {p_.r.data(),
+            p_.v.data(),
             p_.omega.data(),
             force_.data(),
             torque_.data(),
             modes_.external_force.empty() ? nullptr : modes_.external_force.data(),
             modes_.frozen.empty() ? nullptr : modes_.frozen.data(),
             dt_over_m_.data(),
-            dt_over_I_.data()};
+            dt_over_I_.data(),
+            mass_.data(),
+            vmid_.data()};
 }
 
-inline bool Engine::kick_sphere(const KickArrays& k, int i, Vec3& vmid) {
+inline bool Engine::Kernels::kick_sphere(const Spheres& k, int i, Vec3& vmid) {
     if (k.frozen != nullptr && k.frozen[i]) {
         k.v[i].setZero();
         k.w[i].setZero();
@@ -586,24 +475,11 @@ inline bool Engine::kick_sphere(const KickArrays& k, int i, Vec3& vmid) {
     return true;
 }
 
-void Engine::kick(int i0, int i1, Eigen::Matrix3d& mvv) {
+void Engine::Kernels::kick_scalar(const Spheres& k, int i0, int i1, Eigen::Matrix3d& mvv) {
     // The kinetic stress uses the mean of the two half-step velocities (time t); m v v^T is
-    // added to mvv sphere by sphere in sphere order (run_threads() passes the sum of the lower
-    // ranges, so every thread count adds the same terms in the same order).
-    const KickArrays k = kick_arrays();
-    const double* mass = mass_.data();
-#if defined(__x86_64__)
-    if (isa_ == contact::Isa::avx512 && k.frozen == nullptr &&
-        k.external == nullptr) { // 8 spheres per instruction, into mvv's storage
-        // (Addresses by arithmetic: i0 may be the end of the arrays, an empty range.)
-        integrate_detail::kick_avx512(
-            reinterpret_cast<double*>(k.v + i0), reinterpret_cast<double*>(k.w + i0),
-            reinterpret_cast<const double*>(k.force + i0),
-            reinterpret_cast<const double*>(k.torque + i0), k.dt_over_m + i0, k.dt_over_I + i0,
-            mass + i0, i1 - i0, mvv.data());
-        return;
-    }
-#endif
+    // added to mvv sphere by sphere in sphere order (with threads, along the chain of
+    // run_threads(), so every thread count adds the same terms in the same order).
+    const double* mass = k.mass;
     Eigen::Matrix3d acc = mvv; // in registers, not a chain through memory: the same additions
     for (int i = i0; i < i1; ++i) {
         Vec3 vmid;
@@ -612,37 +488,19 @@ void Engine::kick(int i0, int i1, Eigen::Matrix3d& mvv) {
     mvv = acc;
 }
 
-void Engine::kick_store(int i0, int i1) {
-    // kick()'s velocity updates, each sphere's vmid stored (vmid_) for kinetic_sum(), which
-    // skips the frozen spheres as kick() does.
-    const KickArrays k = kick_arrays();
-    Vec3* vmid = vmid_.data();
-#if defined(__x86_64__)
-    if (isa_ == contact::Isa::avx512 && k.frozen == nullptr && k.external == nullptr) {
-        integrate_detail::kick_store_avx512(
-            reinterpret_cast<double*>(k.v + i0), reinterpret_cast<double*>(k.w + i0),
-            reinterpret_cast<const double*>(k.force + i0),
-            reinterpret_cast<const double*>(k.torque + i0), k.dt_over_m + i0, k.dt_over_I + i0,
-            i1 - i0, reinterpret_cast<double*>(vmid + i0));
-        return;
-    }
-#endif
+void Engine::Kernels::kick_store_scalar(const Spheres& k, int i0, int i1) {
+    // kick's velocity updates, each sphere's vmid stored for kinetic_sum, which skips the frozen
+    // spheres as kick does.
+    Vec3* vmid = k.vmid;
     for (int i = i0; i < i1; ++i)
         kick_sphere(k, i, vmid[i]);
 }
 
-void Engine::kinetic_sum(int i0, int i1, Eigen::Matrix3d& mvv) const {
-    // kick()'s sum from the stored vmid: the same products added in the same order.
-    const char* frozen = modes_.frozen.empty() ? nullptr : modes_.frozen.data();
-    const double* mass = mass_.data();
-    const Vec3* vmid = vmid_.data();
-#if defined(__x86_64__)
-    if (isa_ == contact::Isa::avx512 && frozen == nullptr) {
-        integrate_detail::kinetic_sum_avx512(reinterpret_cast<const double*>(vmid + i0), mass + i0,
-                                             i1 - i0, mvv.data());
-        return;
-    }
-#endif
+void Engine::Kernels::kinetic_sum_scalar(const Spheres& s, int i0, int i1, Eigen::Matrix3d& mvv) {
+    // kick's sum from the stored vmid: the same products added in the same order.
+    const char* frozen = s.frozen;
+    const double* mass = s.mass;
+    const Vec3* vmid = s.vmid;
     Eigen::Matrix3d acc = mvv;
     for (int i = i0; i < i1; ++i) {
         if (frozen != nullptr && frozen[i]) continue;
@@ -651,7 +509,9 @@ void Engine::kinetic_sum(int i0, int i1, Eigen::Matrix3d& mvv) const {
     mvv = acc;
 }
 
-void Engine::finish_step(const Eigen::Matrix3d& mvv) {
+// The cell.
+
+void Engine::update_cell(const Eigen::Matrix3d& mvv) {
     Cell& cell = p_.cell;
     const double volume = cell.volume();
     stress_ = contact::make_stress(mvv, virial_, volume);
@@ -671,207 +531,26 @@ void Engine::finish_step(const Eigen::Matrix3d& mvv) {
     ++p_.steps;
 }
 
-void Engine::run(long steps) {
-    if (opt_.threads > 1) {
-        run_threads(steps);
-        return;
+// Histories.
+
+void Engine::make_lazy_histories() {
+    // The frictionless pass writes no history (kLazy): T is zero and n, h, sqrt h are those of
+    // the geometry of the last evaluation, i.e. of the positions now (nothing moved since), by
+    // the same operations as the kernel (contact::geometry: the same bits).
+    const Vec3 L = p_.cell.L, half = 0.5 * L;
+    for (std::size_t k = 0; k < active_.size(); ++k) {
+        if (active_[k] != kLazy) continue;
+        const int i = pair_row_[k], j = list_.nbr[k];
+        const Vec3 d = nearest_image(p_.r[j] - p_.r[i], L, half);
+        // (m_eff and sqrt R* enter only K_N and the viscosity, not read here.)
+        const contact::Geometry g = contact::geometry(law_, d, p_.R[i] + p_.R[j], 1.0, 1.0);
+        contact::History& hk = list_.hist[k];
+        hk.T = Vec3::Zero();
+        hk.n = g.n;
+        hk.h = g.h;
+        hk.sqrt_h = g.sqrt_h;
+        active_[k] = kLive;
     }
-    per_thread_.assign(1, PerThread{std::numeric_limits<double>::infinity()});
-    for (long s = 0; s < steps; ++s)
-        step_one();
-}
-
-void Engine::step_one() {
-    const int n = static_cast<int>(p_.size());
-    const Vec3 ratio = drift_cell();
-    const double vmax2 = drift(0, n, ratio);
-    if (rebuild_due(0, 0, n, ratio, vmax2)) {
-        list_.build(p_.cell, p_.r, p_.R, opt_.skin, &active_);
-        after_build();
-    }
-    compute_forces();
-    Eigen::Matrix3d mvv = Eigen::Matrix3d::Zero();
-    kick(0, n, mvv);
-    finish_step(mvv);
-}
-
-namespace {
-/// How long a thread of run_threads() spins before it yields the core: a step's waits are tens
-/// of microseconds, but with more threads than cores the thread waited for may not be running.
-inline long spin_limit(int threads) {
-    return threads <= omp_get_num_procs() ? (1L << 14) : 16L;
-}
-
-/// One poll of a wait: a pause while under the limit, then a yield of the core.
-inline void poll(long& polls, long limit) {
-    if (polls++ < limit) {
-#if defined(__x86_64__)
-        _mm_pause();
-#endif
-    } else {
-        std::this_thread::yield();
-    }
-}
-
-/// A barrier of the threads of one parallel region that spins (with a pause) instead of
-/// sleeping: libgomp's barrier makes a futex system call at every release, which costs more
-/// than a step's wait here (docs/PERFORMANCE.md).
-class SpinBarrier {
-  public:
-    explicit SpinBarrier(int threads) : threads_(threads), limit_(spin_limit(threads)) {}
-    void wait() {
-        const long gen = generation_.load(std::memory_order_acquire);
-        if (arrived_.fetch_add(1, std::memory_order_acq_rel) + 1 == threads_) {
-            arrived_.store(0, std::memory_order_relaxed);
-            generation_.store(gen + 1, std::memory_order_release);
-            return;
-        }
-        for (long polls = 0; generation_.load(std::memory_order_acquire) == gen;)
-            poll(polls, limit_);
-    }
-    long limit() const { return limit_; }
-
-  private:
-    const int threads_;
-    const long limit_;
-    alignas(64) std::atomic<int> arrived_{0};
-    alignas(64) std::atomic<long> generation_{0};
-};
-
-/// One link of the chain of partial sums in run_threads(): thread t's m v v^T over the spheres
-/// of threads 0..t and its virial over their blocks, and the step they belong to. Cache lines
-/// of its own.
-struct alignas(64) KineticLink {
-    Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
-    Eigen::Matrix3d virial = Eigen::Matrix3d::Zero();
-    std::atomic<long> step{-1};
-};
-
-/// Waits until the link holds step s: another thread of the same parallel region stores it
-/// within the same step.
-inline void wait_for(const KineticLink& link, long s, long limit) {
-    for (long polls = 0; link.step.load(std::memory_order_acquire) != s;)
-        poll(polls, limit);
-}
-} // namespace
-
-void Engine::run_threads(long steps) {
-    // One parallel region for all the steps. Each thread drifts, tests and kicks the spheres of
-    // its own rows (bounds_) and runs the pair passes of those rows and of its imported pairs,
-    // summing its spheres' forces whole (engine.hpp). m v v^T is a chain: thread 0 kicks its
-    // spheres summing from zero; thread t > 0 kicks its spheres, waits for thread t - 1's sum and
-    // adds its spheres' terms to it; the virial blocks are summed along the same chain; the last
-    // thread updates the cell.
-    // Every floating-point operation is the one of step_one(), in the same order: the same bits
-    // for any thread count. Three barriers per step: after the drift (the rebuild decision; the
-    // positions complete), after the pair passes (no thread reads the velocities any more), after
-    // the cell; one more after a list rebuild.
-    if (steps <= 0) return;
-    const int nt = opt_.threads;
-    vmid_.resize(p_.size());
-    per_thread_.assign(nt, PerThread{std::numeric_limits<double>::infinity()});
-    const auto chain = std::make_unique<KineticLink[]>(nt);
-    SpinBarrier barrier(nt);
-    const Cell cell_before = p_.cell; // restored if the team is short (below)
-    Vec3 ratio = drift_cell();
-    std::exception_ptr error;
-    bool stop = false;
-    bool short_team = false;
-#pragma omp parallel num_threads(nt)
-    {
-        const int t = omp_get_thread_num();
-        // Every range of rows needs its thread, and the barriers wait for nt arrivals: with
-        // fewer (a region nested in another, OMP_THREAD_LIMIT, OMP_DYNAMIC) no step is run.
-        const bool team_complete = omp_get_num_threads() == nt;
-        if (!team_complete && t == 0) {
-            short_team = true;
-            error = std::make_exception_ptr(std::runtime_error(
-                "md::Engine: asked for " + std::to_string(nt) + " threads, OpenMP gave " +
-                std::to_string(omp_get_num_threads()) +
-                " (a run inside another parallel region, OMP_THREAD_LIMIT or OMP_DYNAMIC); "
-                "run with --threads " +
-                std::to_string(omp_get_num_threads()) + " or without the limit"));
-        }
-        for (long s = 0; team_complete && s < steps; ++s) {
-            {
-                const int a = bounds_[t], b = bounds_[t + 1];
-                prefetch_shared_for_write(t, true);
-                const double vmax2 = drift(a, b, ratio);
-                per_thread_[t].rebuild = rebuild_due(t, a, b, ratio, vmax2);
-            }
-            barrier.wait();
-            if (std::any_of(per_thread_.begin(), per_thread_.end(),
-                            [](const PerThread& pt) { return pt.rebuild; })) {
-                if (t == 0) {
-                    try {
-                        list_.build(p_.cell, p_.r, p_.R, opt_.skin, &active_);
-                        after_build();
-                    } catch (...) {
-                        error = std::current_exception();
-                        stop = true;
-                    }
-                }
-                barrier.wait(); // bounds_ may have changed
-            }
-            if (stop) break; // every thread reads it after the same barrier
-            // Each thread zeroes its spheres' sums and its virial blocks (those that begin in its
-            // rows: a thread left without rows at n, a small packing, has none), after the
-            // rebuild that may move them.
-            const int a = bounds_[t], b = bounds_[t + 1], c = split_[t];
-            std::fill(force_.begin() + a, force_.begin() + b, Vec3::Zero());
-            std::fill(torque_.begin() + a, torque_.begin() + b, Vec3::Zero());
-            const int blk0 = (a + kVirialBlock - 1) / kVirialBlock;
-            const int blk1 = (b + kVirialBlock - 1) / kVirialBlock;
-            for (int blk = blk0; blk < blk1; ++blk)
-                virial_blocks_[blk].setZero();
-            // The rows' second part first: 1.5 % faster on two threads than in order (bench
-            // iso-compress, docs/PERFORMANCE.md); the rows that read the other threads' spheres
-            // lie at both ends of a renumbered range.
-            const PairSet all = list_pairs();
-            Imports& im = imports_[t];
-            const PairSet imp = im.pairs();
-            find_touching(all, list_.start[c], list_.start[b], touching_b_[t]);
-            find_touching(all, list_.start[a], list_.start[c], touching_[t]);
-            find_touching(imp, 0, static_cast<int>(im.nbr.size()), touching_imp_[t]);
-            auto passes = [&](auto friction) { // imported pairs first, then the rows in order
-                constexpr bool F = decltype(friction)::value;
-                contact_pass<true, F>(imp, touching_imp_[t], b);
-                contact_pass<false, F>(all, touching_[t], b);
-                contact_pass<false, F>(all, touching_b_[t], b);
-            };
-            if (law_.mu > 0.0)
-                passes(std::true_type{});
-            else
-                passes(std::false_type{});
-            barrier.wait();
-            prefetch_shared_for_write(t, false);
-            KineticLink& mine = chain[t];
-            // The virial goes down the chain too, each thread adding its own blocks.
-            if (t == 0) {
-                mine.sum.setZero();
-                kick(a, b, mine.sum);
-                mine.virial.setZero();
-                add_virial_blocks(blk0, blk1, mine.virial);
-            } else {
-                kick_store(a, b);
-                const KineticLink& lower = chain[t - 1];
-                wait_for(lower, s, barrier.limit());
-                mine.sum = lower.sum;
-                kinetic_sum(a, b, mine.sum);
-                mine.virial = lower.virial;
-                add_virial_blocks(blk0, blk1, mine.virial);
-            }
-            mine.step.store(s, std::memory_order_release);
-            if (t == nt - 1) {
-                virial_ = mine.virial;
-                finish_step(mine.sum);
-                if (s + 1 < steps) ratio = drift_cell();
-            }
-            barrier.wait();
-        }
-    }
-    if (short_team) p_.cell = cell_before; // no step was run
-    if (error) std::rethrow_exception(error);
 }
 
 void Engine::sync_contacts() {

@@ -88,54 +88,25 @@ class Engine {
     void freeze(std::size_t i);
 
   private:
-    void compute_forces();
-    /// The parts of a step, shared by step_one() and run_threads() (threads > 1).
+    // The step (engine.cpp) and its parts.
+    void step_one();
+    /// L += dt L'; returns the ratio new L / old L by which the spheres' positions and velocities
+    /// scale (the drift kernel).
     Vec3 drift_cell();
-    /// Returns the largest |v|^2 of the moving spheres it drifted (the v it moved them by).
-    double drift(int i0, int i1, const Vec3& ratio);
     /// Whether the list needs a rebuild for spheres [i0, i1) after a drift by `ratio` with
     /// speeds up to sqrt(vmax2): thread t's bound on their displacement (PerThread) decides
     /// when it can, the list's own test (VerletList::needs_rebuild) when it cannot.
     bool rebuild_due(int t, int i0, int i1, const Vec3& ratio, double vmax2);
-    /// Spheres [i0, i1): v += dt F / m, omega += dt Q / I; adds their m v v^T to mvv.
-    void kick(int i0, int i1, Eigen::Matrix3d& mvv);
-    /// The arrays a kick reads and writes, and the scalar kick of sphere i: v += dt F / m (F
-    /// with its external push), omega += dt Q / I, its mid-step velocity into vmid; a frozen
-    /// sphere's velocities are zeroed instead (returns false).
-    struct KickArrays {
-        Vec3* v;
-        Vec3* w;
-        const Vec3* force;
-        const Vec3* torque;
-        const Vec3* external;
-        const char* frozen;
-        const double* dt_over_m;
-        const double* dt_over_I;
-    };
-    KickArrays kick_arrays();
-    static bool kick_sphere(const KickArrays& k, int i, Vec3& vmid);
-    /// kick()'s velocity updates of spheres [i0, i1), their mid-step velocities into vmid_.
-    void kick_store(int i0, int i1);
-    /// kick()'s m v v^T sum over spheres [i0, i1) from vmid_, added to mvv.
-    void kinetic_sum(int i0, int i1, Eigen::Matrix3d& mvv) const;
-    void finish_step(const Eigen::Matrix3d& mvv);
-    void step_one();
-    /// threads > 1: `steps` steps in one parallel region, three barriers per step (four when
-    /// the list is rebuilt).
-    void run_threads(long steps);
-    /// Per-thread ranges of rows (bounds_): equal work, the imported pairs counted.
-    void partition();
-    /// The thread of each sphere under bounds_.
-    std::vector<int> owners() const;
-    /// Each thread's imported pairs and its spheres that other threads read (shared_runs_),
-    /// threads > 1.
-    void assign_imports();
-    /// Asks for writing the lines of thread t's spheres that other threads read (shared_runs_):
-    /// r and v before the drift (positions), v and omega before the kick.
-    void prefetch_shared_for_write(int t, bool positions) const;
+    void rebuild_list();
+    /// After every build of the list: the pairs' rows, the buffers, the threads' partition.
+    void after_build();
+    void compute_forces();
+    /// The stress of the step from its m v v^T sum and the virial, then the cell's kick
+    /// (stress control), the time and the step count.
+    void update_cell(const Eigen::Matrix3d& mvv);
     /// Writes the histories of the kLazy pairs (active_) from the positions.
     void make_lazy_histories();
-    void after_build();
+
     /// A set of pairs the two passes run on: the list's (pair index k, its row and neighbour,
     /// history and active_ byte), or a thread's imported pairs, with their own copies; both in
     /// list order, the order in which each sphere's sums are defined.
@@ -146,10 +117,10 @@ class Engine {
         contact::History* hist;
     };
     PairSet list_pairs();
-    /// Pass 1 over pairs [k0, k1) of `ps`: nearest image and distance only; compacts the
-    /// touching pairs into `buf` and forgets the history of pairs that opened. Separate from the
-    /// contact pass because touching-or-not is a coin toss in a dense packing: a branch there
-    /// mispredicts about every other pair.
+    /// Pass 1's output: the touching pairs of a range of a PairSet, compacted. Pass 1 (the
+    /// touching kernel) computes only the nearest image and the distance, and forgets the history
+    /// of pairs that opened; it is separate from the contact pass because touching-or-not is a
+    /// coin toss in a dense packing: a branch there mispredicts about every other pair.
     struct Touching {
         std::vector<int> k, i;          ///< pair index (into the PairSet) and its row
         std::vector<double> dx, dy, dz; ///< branch vector r_j - r_i (nearest image)
@@ -160,6 +131,7 @@ class Engine {
         /// Room for `pairs` pairs (+ 8: the vector pass stores whole vectors).
         void reserve(int pairs);
     };
+    /// Pass 1 on pairs [k0, k1) of `ps` into `buf` (the touching kernel).
     void find_touching(const PairSet& ps, int k0, int k1, Touching& buf);
     /// Pass 2: the contact law on the touching pairs, in three loops: gather the pair data into
     /// columns, the lane kernel (contact/lanes.hpp: 4 or 8 contacts per instruction, the same
@@ -170,12 +142,103 @@ class Engine {
     /// torques are left out). Virial in blocks.
     template <bool Imported, bool Friction>
     void contact_pass(const PairSet& ps, Touching& buf, int j_end);
+    /// W += blocks [b0, b1) in order: compute_forces() sums them all from zero, run_threads()
+    /// each thread's along its chain, the same additions.
+    void add_virial_blocks(int b0, int b1, Eigen::Matrix3d& W) const;
+
+    /// The arrays of the per-sphere loops, passed as locals (stores into r and v could otherwise
+    /// alias members, and the compiler would read them again for every sphere). external and
+    /// frozen are null when the mode is off; vmid: per sphere, the mid-step velocity
+    /// (threads > 1).
+    struct Spheres {
+        Vec3* r;
+        Vec3* v;
+        Vec3* w;
+        const Vec3* force;
+        const Vec3* torque;
+        const Vec3* external;
+        const char* frozen;
+        const double* dt_over_m;
+        const double* dt_over_I;
+        const double* mass;
+        Vec3* vmid;
+    };
+    Spheres spheres();
+    /// Pass 1's inputs besides the pairs.
+    struct TouchingInput {
+        const Vec3* r;
+        int n;
+        const double* R;
+        double contact_mono; ///< R_i + R_j when all radii are equal, else 0
+        Vec3 L, half;        ///< the cell and its halves
+        const char* frozen;  ///< null: none
+        bool allow_new;      ///< false: only pairs with a history may touch
+    };
+    TouchingInput touching_input() const;
+    /// The loops of a step that have vector implementations, chosen once (choose, at
+    /// construction and by freeze): the scalar loops (engine.cpp, the reference) or the AVX-512
+    /// ones (engine_kernels.cpp), which give the same bits; and the ISA of the lane kernel.
+    struct Kernels {
+        /// Spheres [i0, i1): r = ratio (r + dt v) wrapped into [0, L), v = ratio v (a frozen
+        /// sphere: r = ratio r). Returns the largest |v|^2 of the moving spheres (the v they
+        /// moved by).
+        double (*drift)(const Spheres& s, int i0, int i1, const Vec3& ratio, const Vec3& L,
+                        double dt);
+        /// Pass 1 on pairs [k0, k1) of ps: the touching pairs into buf (a pair of two frozen
+        /// spheres left out), the histories of the pairs that opened forgotten.
+        void (*touching)(const TouchingInput& in, const PairSet& ps, int k0, int k1, Touching& buf);
+        /// Spheres [i0, i1): v += dt F / m (F with its external push), omega += dt Q / I (a
+        /// frozen sphere's velocities zeroed); m vmid vmid^T added to mvv in sphere order, vmid
+        /// the mean of the old and new v.
+        void (*kick)(const Spheres& s, int i0, int i1, Eigen::Matrix3d& mvv);
+        /// kick's velocity updates, each vmid stored into s.vmid instead of summed.
+        void (*kick_store)(const Spheres& s, int i0, int i1);
+        /// kick's sum from the stored vmid (frozen spheres skipped): the same additions.
+        void (*kinetic_sum)(const Spheres& s, int i0, int i1, Eigen::Matrix3d& mvv);
+        /// The lane kernel of the contact pass (contact::evaluate_lanes).
+        contact::Isa lanes;
+
+        /// The table for `isa` (contact::kernel_isa()) with the modes as they are: a vector loop
+        /// only where it is defined, none frozen (frozen == nullptr) for all of them, and no
+        /// external force as well for kick and kick_store.
+        static Kernels choose(contact::Isa isa, bool frozen, bool external);
+        static double drift_scalar(const Spheres& s, int i0, int i1, const Vec3& ratio,
+                                   const Vec3& L, double dt);
+        static void touching_scalar(const TouchingInput& in, const PairSet& ps, int k0, int k1,
+                                    Touching& buf);
+        static void kick_scalar(const Spheres& s, int i0, int i1, Eigen::Matrix3d& mvv);
+        static void kick_store_scalar(const Spheres& s, int i0, int i1);
+        static void kinetic_sum_scalar(const Spheres& s, int i0, int i1, Eigen::Matrix3d& mvv);
+        /// The scalar kick of sphere i, its mid-step velocity into vmid; a frozen sphere's
+        /// velocities are zeroed instead (returns false).
+        static bool kick_sphere(const Spheres& s, int i, Vec3& vmid);
+    };
+    /// kernels_ for the modes as they are now (the constructor; freeze, which may add the first
+    /// frozen sphere).
+    void choose_kernels();
+
+    // Threads (engine_threads.cpp).
+    /// threads > 1: `steps` steps in one parallel region, three barriers per step (four when
+    /// the list is rebuilt).
+    void run_threads(long steps);
+    /// after_build()'s part with threads: partition, imports, the threads' buffers.
+    void after_build_threads();
+    /// Per-thread ranges of rows (bounds_): equal work, the imported pairs counted.
+    void partition();
+    /// The thread of each sphere under bounds_.
+    std::vector<int> owners() const;
+    /// Each thread's imported pairs and its spheres that other threads read (shared_runs_).
+    void assign_imports();
+    /// Asks for writing the lines of thread t's spheres that other threads read (shared_runs_):
+    /// r and v before the drift (positions), v and omega before the kick.
+    void prefetch_shared_for_write(int t, bool positions) const;
 
     Packing& p_;
     Options opt_;
     Modes modes_;
     contact::Law law_;
-    contact::Isa isa_ = contact::Isa::scalar; ///< the lane kernel this CPU runs
+    contact::Isa isa_ = contact::Isa::scalar; ///< contact::kernel_isa() at construction
+    Kernels kernels_{};                       ///< choose_kernels()
     double dt_ = 0.0;
     double cell_mass_ = 1.0;
     VerletList list_;
@@ -228,14 +291,11 @@ class Engine {
     /// pairs.
     std::vector<Touching> touching_, touching_b_, touching_imp_;
     std::vector<int> split_;
-    std::vector<int> bounds_; ///< per-thread ranges of i, block aligned
+    std::vector<int> bounds_; ///< per-thread ranges of i, block aligned (threads > 1)
     /// The virial is summed per block of kVirialBlock rows (in pair order), then the blocks
     /// in order: the same bits for any thread partition aligned to blocks.
     static constexpr int kVirialBlock = 64;
     std::vector<Eigen::Matrix3d> virial_blocks_;
-    /// W += blocks [b0, b1) in order: compute_forces() sums them all from zero, run_threads()
-    /// each thread's along its chain, the same additions.
-    void add_virial_blocks(int b0, int b1, Eigen::Matrix3d& W) const;
     Eigen::Matrix3d virial_ = Eigen::Matrix3d::Zero();
     /// Per sphere (radii are fixed for the Engine's life): dt/m, dt/I and m (Packing::mass).
     std::vector<double> dt_over_m_, dt_over_I_, mass_;

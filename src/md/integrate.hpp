@@ -1,9 +1,10 @@
 #pragma once
-// Internal to md/: the drift and the kick of Engine::step_one() on 8 spheres per instruction.
+// Internal to md/: the drift and the kick of Engine's step on 8 spheres per instruction.
 // As touching.hpp: the AVX-512 translation unit includes nothing but this header and
 // <immintrin.h>. Positions, velocities, forces and torques are read as 3 doubles a sphere (the
 // storage of Vec3). Every result is the scalar loop's, operation for operation (products, sums,
-// compares; no fused multiply-add), so the bits are the same; see Engine::drift and Engine::kick.
+// compares; no fused multiply-add), so the bits are the same; see
+// Engine::Kernels (engine.hpp) and its scalar loops.
 
 namespace granpack::md::integrate_detail {
 

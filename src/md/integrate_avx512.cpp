@@ -1,5 +1,6 @@
 // The drift and the kick on 8 spheres per instruction (integrate.hpp). Compiled with
-// -mavx512f -ffp-contract=off; the Engine calls them when contact::kernel_isa() is avx512.
+// -mavx512f -ffp-contract=off; engine_kernels.cpp puts them in the Engine's table
+// when contact::kernel_isa() is avx512.
 // Eight spheres are 24 doubles, three vectors, in which component a of sphere k sits at lane
 // 3k + a: the cell's ratio and lengths are laid out in the same pattern, so the updates run
 // on the stored order; only the per-sphere scalars (dt/m, dt/I, m) are spread to it, and the

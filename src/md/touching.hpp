@@ -2,7 +2,7 @@
 // Internal to md/: pass 1 of the force loop (which listed pairs touch) on 8 pairs per
 // instruction. The AVX-512 translation unit includes nothing but this header and <immintrin.h>
 // (as contact/lanes_isa.hpp explains: no shared inline function may get an AVX-512 body).
-// Subtractions, compares and products only, in the order of Engine::find_touching's scalar
+// Subtractions, compares and products only, in the order of Engine::Kernels::touching_scalar's
 // loop, so the touching set and the branch vectors are the same bits.
 
 namespace granpack::md::touching_detail {

@@ -1,5 +1,6 @@
 // Pass 1 of the force loop on 8 listed pairs per instruction (touching.hpp). Compiled with
-// -mavx512f -ffp-contract=off; the Engine calls it when contact::kernel_isa() is avx512.
+// -mavx512f -ffp-contract=off; engine_kernels.cpp puts it in the Engine's table
+// when contact::kernel_isa() is avx512.
 #include "md/touching.hpp"
 
 #if defined(__x86_64__)
