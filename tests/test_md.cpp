@@ -369,6 +369,38 @@ TEST(FrictionlessHistories, WrittenWhenReadAreTheLastStepsGeometry) {
     EXPECT_GT(fresh, 100u);
 }
 
+TEST(Freeze, TheFirstSphereFrozenDuringARunStopsOnEveryKernel) {
+    // An Engine made without frozen spheres runs the vector drift and kick where the CPU has
+    // them; freeze() must switch to the loops that skip frozen spheres: in a fixed cell the
+    // sphere stays where it was frozen, bit for bit, its velocities zeroed at the first kick,
+    // with one thread and with two.
+    for (const int threads : {1, 2}) {
+        Packing p = test::compressed_fcc(3, 1e-4);
+        p.material.mu = 0.3;
+        std::mt19937_64 rng(5);
+        std::normal_distribution<double> g(0.0, 1e-3);
+        p.v.assign(p.size(), Vec3::Zero());
+        p.omega.assign(p.size(), Vec3::Zero());
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            p.v[i] = Vec3(g(rng), g(rng), g(rng));
+            p.omega[i] = Vec3(g(rng), g(rng), g(rng));
+        }
+        md::Options o;
+        o.stress_control = false;
+        o.threads = threads;
+        md::Engine e(p, o);
+        e.run(50);
+        ASSERT_NE(p.v[7], Vec3::Zero());
+        e.freeze(7);
+        const Vec3 r7 = p.r[7];
+        e.run(200);
+        EXPECT_EQ(p.r[7], r7) << threads << " threads";
+        EXPECT_EQ(p.v[7], Vec3::Zero()) << threads << " threads";
+        EXPECT_EQ(p.omega[7], Vec3::Zero()) << threads << " threads";
+        EXPECT_NE(p.r[8], test::compressed_fcc(3, 1e-4).r[8]) << "the others should move";
+    }
+}
+
 TEST(Rebuilds, TheDisplacementBoundSkipsOnlyTestsThatWouldSayNo) {
     // run(N) tests the list exactly only when the engine's bound on the displacements since
     // the build does not rule a rebuild out; run(1) starts each step from an unknown bound,
