@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Time-step study (issue 12): states A and D prepared at several dt_factor values and seeds; the
+# Time-step study: states A and D prepared at several dt_factor values and seeds; the
 # final packings analysed (granpack analyze --json: Phi, z*, x0, x2, Z(2), M1, M2 and the
 # MODEL.md section 4 equilibrium criteria) and each prepare's wall and CPU time recorded.
 #
@@ -16,7 +16,7 @@
 # Prints one row per run and, per (state, factor), mean +- standard error over the seeds
 # (standard error = sample std (k - 1) / sqrt(k)), then the comparison with the reference factor
 # (REF, 0.1): a factor gives "the same" state when every quantity Q (Phi, z*, x0, x2, Z(2), M1,
-# M2) has |mean_f - mean_ref| <= SE_ref (the issue's rule: within one standard error of the
+# M2) has |mean_f - mean_ref| <= SE_ref (the rule: within one standard error of the
 # reference result) and every run of it met the equilibrium criteria; also printed, as a
 # less strict check, d / sqrt(SE_f^2 + SE_ref^2) for each Q.
 set -euo pipefail

@@ -1,4 +1,4 @@
-# libFuzzer targets (issue 16): the readers of every format granpack takes from a user, built
+# libFuzzer targets: the readers of every format granpack takes from a user, built
 # with clang -fsanitize=fuzzer,address,undefined (GRANPACK_FUZZ=ON; scripts/fuzz.sh builds and
 # runs them with the seed corpora of fuzz/corpus/<target>/).
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")

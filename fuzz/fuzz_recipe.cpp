@@ -18,8 +18,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     } catch (const protocol::RecipeError&) {
         // a clean refusal
     } catch (const nlohmann::json::exception&) {
-        // Known defect 8 of issue 16 (a raw json type_error for `state = 5`), owned by the
-        // parameter table of issue 11 and listed in tests/badinput/KNOWN_FAILING.txt; caught
+        // A known defect (a raw json type_error for `state = 5`), owned by the parameter
+        // table and listed in tests/badinput/KNOWN_FAILING.txt; caught
         // here so that the fuzzer looks for memory errors past it.
     }
     return 0;

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The mechanics of a study (`granpack paper --mechanics`, issue 14; companion papers II and III):
+"""The mechanics of a study (`granpack paper --mechanics`; companion papers II and III):
 from the per-sample analyses DIR/<state>/s<k>.json of the states made by a pressure_path stage
 (their `series`, docs/FORMAT.md), write DIR/mechanics.json, the figures DIR/mech_*.png and the
 section "Mechanics: pressure cycles" appended to DIR/report.md (written before by

@@ -10,7 +10,7 @@
 namespace granpack::cli {
 
 /// `granpack paper`: every sample of every state (and of every extra size of `--sizes`), the
-/// whole analysis, results.json and the report (issue 6). The options and how one sample is
+/// whole analysis, results.json and the report. The options and how one sample is
 /// prepared and analysed are here; the scheduling (threads, MPI ranks, reuse), results.json and
 /// the report are study/'s (study::run_study, study::write_results, study::write_report).
 void add_paper(CLI::App& app);

@@ -36,7 +36,7 @@ void Engine::partition() {
     // Equal work per thread, with the boundaries on whole virial blocks so that the virial's
     // summation order does not depend on them. The work of a listed pair is its touching test,
     // and the contact law if it touched at the last evaluation (active_): in relative units of
-    // the dense benchmark's phase timers (docs/PERFORMANCE.md, session 15), 1 and 9 for a row's
+    // the dense benchmark's phase timers (docs/PERFORMANCE.md, "Two threads"), 1 and 9 for a row's
     // own pair, 1.5 and 9.5 for an imported one (its i is farther in memory; 1 and 8-9 when the
     // two cores are close, 1.8 and 11 when far). Which pairs a thread imports depends on the
     // boundaries: they are set once without imports, then again with each pair that crosses one
