@@ -47,6 +47,21 @@ inline Packing compressed_fcc(int k, double h) {
     return p;
 }
 
+/// compressed_fcc(3, 1e-4) made frictional (mu = 0.3) and set in motion: velocities and spins
+/// drawn from a normal law of width 1e-3 with `rng` (sphere by sphere, velocity then spin).
+inline Packing moving_frictional_fcc(std::mt19937_64& rng) {
+    Packing p = compressed_fcc(3, 1e-4);
+    p.material.mu = 0.3;
+    std::normal_distribution<double> g(0.0, 1e-3);
+    p.v.assign(p.size(), Vec3::Zero());
+    p.omega.assign(p.size(), Vec3::Zero());
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        p.v[i] = Vec3(g(rng), g(rng), g(rng));
+        p.omega[i] = Vec3(g(rng), g(rng), g(rng));
+    }
+    return p;
+}
+
 /// hcp with nearest-neighbour distance 1 in an orthorhombic cell of nx x ny x nz cells of
 /// size 1 x sqrt(3) x sqrt(8/3), 4 spheres each (A layer at z = 0, B layer at z = c/2).
 inline Packing hcp_lattice(int nx, int ny, int nz) {

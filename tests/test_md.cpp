@@ -256,16 +256,8 @@ TEST(Renumber, ARenumberedPackingFeelsAndMovesAsTheOriginal) {
     // A frictional packing with tangential histories, in motion, and its copy with the spheres
     // shuffled: the forces on each sphere (by id) agree to round-off (sums in another order),
     // and so do the positions after 200 steps of the dynamics.
-    Packing p = test::compressed_fcc(3, 1e-4);
-    p.material.mu = 0.3;
     std::mt19937_64 rng(9);
-    std::normal_distribution<double> g(0.0, 1e-3);
-    p.v.assign(p.size(), Vec3::Zero());
-    p.omega.assign(p.size(), Vec3::Zero());
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        p.v[i] = Vec3(g(rng), g(rng), g(rng));
-        p.omega[i] = Vec3(g(rng), g(rng), g(rng));
-    }
+    Packing p = test::moving_frictional_fcc(rng);
     md::Options o;
     o.stress_control = false;
     {
@@ -367,16 +359,8 @@ TEST(Freeze, TheFirstSphereFrozenDuringARunStopsOnEveryKernel) {
     // sphere stays where it was frozen, bit for bit, its velocities zeroed at the first kick,
     // with one thread and with two.
     for (const int threads : {1, 2}) {
-        Packing p = test::compressed_fcc(3, 1e-4);
-        p.material.mu = 0.3;
         std::mt19937_64 rng(5);
-        std::normal_distribution<double> g(0.0, 1e-3);
-        p.v.assign(p.size(), Vec3::Zero());
-        p.omega.assign(p.size(), Vec3::Zero());
-        for (std::size_t i = 0; i < p.size(); ++i) {
-            p.v[i] = Vec3(g(rng), g(rng), g(rng));
-            p.omega[i] = Vec3(g(rng), g(rng), g(rng));
-        }
+        Packing p = test::moving_frictional_fcc(rng);
         md::Options o;
         o.stress_control = false;
         o.threads = threads;
