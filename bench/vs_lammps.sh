@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Peer comparison: granpack's soft-sphere engine against LAMMPS on the same system
-# (shared/bench/lammps_iso_compress.in: 4000 frictional Hertz-Mindlin spheres compressed from a
-# gas at Phi = 0.45, then a timed dense phase). Runs the two alternately, RUNS times each, so
-# that a load change on a shared machine hits both; prints every atom-steps/s and the median
-# ratio granpack / LAMMPS.
+# (bench/lammps_iso_compress.in, or the file LAMMPS_INPUT names: 4000 frictional Hertz-Mindlin
+# spheres compressed from a gas at Phi = 0.45, then a timed dense phase). Runs the two
+# alternately, RUNS times each, so that a load change on a shared machine hits both; prints
+# every atom-steps/s and the median ratio granpack / LAMMPS. bench/vs_peers.sh adds LIGGGHTS
+# and YADE.
 #
 # Usage: bench/vs_lammps.sh [GRANPACK_BINARY] [THREADS] [RUNS] [STEPS]
 #   defaults: build/granpack, 1 thread, 3 runs, 20000 timed steps (40000 warm-up steps).
@@ -17,7 +18,7 @@ runs="${3:-3}"
 steps="${4:-20000}"
 warm=40000
 n=4000
-input="${LAMMPS_INPUT:-$here/../../shared/bench/lammps_iso_compress.in}"
+input="${LAMMPS_INPUT:-$here/lammps_iso_compress.in}"
 lmp="${LMP:-lmp}"
 [[ -x "$gp" ]] || { echo "vs_lammps.sh: granpack binary '$gp' not found or not executable" >&2; exit 2; }
 [[ -r "$input" ]] || { echo "vs_lammps.sh: LAMMPS input '$input' not readable" >&2; exit 2; }
