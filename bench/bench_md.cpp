@@ -3,26 +3,24 @@
 //
 //   bench_md                      Google Benchmark cases (dense packing cached in $TMPDIR)
 //   bench_md iso-compress N WARM STEPS THREADS SKIN [ORDER]
-//                                 the system of shared/bench/lammps_iso_compress.in, timed
-//                                 like `granpack bench iso-compress`; ORDER 1 or 2 renumbers
-//                                 the spheres before the timed phase (1 shuffled, as after a
-//                                 melt; 2 along a Morton curve; see renumbered())
-#include "geometry/lattice.hpp"
+//                                 the system of bench/lammps_iso_compress.in
+//                                 (protocol/peer_benchmark.hpp), timed like `granpack bench
+//                                 iso-compress` without its renumbering; ORDER 1, 2 or 3
+//                                 renumbers the spheres before the timed phase (1 shuffled, as
+//                                 after a melt; 2 along a Morton curve; 3 as the runs renumber
+//                                 them; see renumbered())
 #include "geometry/renumber.hpp"
 #include "io/packing_file.hpp"
 #include "md/engine.hpp"
 #include "neighbor/verlet.hpp"
+#include "protocol/peer_benchmark.hpp"
 
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
-#include <chrono>
-#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
-#include <ctime>
 #include <filesystem>
 #include <string>
 
@@ -30,23 +28,13 @@ using namespace granpack;
 
 namespace {
 
-/// The peer input's system: FCC at Phi = 0.45, kT = 1, mu = 0.3, nu = 0.3, Et = 7.70e6
-/// (kappa = 39000), zeta = 0.98, dt = 2.5e-4 tau, P = 1.
-Packing peer_gas(int n) {
-    Packing p = fcc_lattice(fcc_cells_for(n), 0.45, 1.0, 4928459);
-    p.material.kappa = std::cbrt(7.70e6 * 7.70e6);
-    p.material.nu = 0.3;
-    p.material.mu = 0.3;
-    p.material.zeta = 0.98;
-    return p;
+/// The benchmark's parameters (no renumbering) and options with `threads` threads, skin `skin`.
+protocol::RecipeParams peer_params(int n, int threads, double skin) {
+    return protocol::peer_params(n, threads, skin, 0);
 }
 
 md::Options peer_options(int threads, double skin) {
-    md::Options mo;
-    mo.dt = 2.5e-4;
-    mo.threads = threads;
-    mo.skin = skin;
-    return mo;
+    return protocol::peer_options(peer_params(4000, threads, skin));
 }
 
 /// The dense packing at the start of the peer input's timed phase (40000 steps of
@@ -56,7 +44,7 @@ const Packing& dense_packing() {
         const char* tmp = std::getenv("TMPDIR");
         const auto path = std::filesystem::path(tmp ? tmp : "/tmp") / "granpack_bench_md_4000.h5";
         if (std::filesystem::exists(path)) return io::read_packing(path.string());
-        Packing q = peer_gas(4000);
+        Packing q = protocol::peer_gas(peer_params(4000, 1, 0.1));
         md::Engine e(q, peer_options(1, 0.1));
         e.run(40000);
         e.sync_contacts();
@@ -150,53 +138,34 @@ void BM_NeedsRebuild(benchmark::State& state) {
 }
 BENCHMARK(BM_NeedsRebuild)->Unit(benchmark::kMicrosecond);
 
-double process_cpu_seconds() {
-    timespec ts{};
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
 int iso_compress(int argc, char** argv) {
     const int n = argc > 2 ? std::atoi(argv[2]) : 4000;
-    const long warm = argc > 3 ? std::atol(argv[3]) : 40000;
+    long warm = argc > 3 ? std::atol(argv[3]) : 40000;
     const long steps = argc > 4 ? std::atol(argv[4]) : 20000;
     const int threads = argc > 5 ? std::atoi(argv[5]) : 1;
     const double skin = argc > 6 ? std::atof(argv[6]) : 0.1;
     const int order = argc > 7 ? std::atoi(argv[7]) : 0;
-    Packing p = peer_gas(n);
+    const protocol::RecipeParams q = peer_params(n, threads, skin);
+    Packing p = protocol::peer_gas(q);
     if (order != 0) { // renumber the packing at the start of the timed phase
-        md::Engine warmup(p, peer_options(threads, skin));
+        md::Engine warmup(p, protocol::peer_options(q));
         warmup.run(warm);
         warmup.sync_contacts();
         p = renumbered(p, order);
+        warm = 0;
     }
-    md::Engine e(p, peer_options(threads, skin));
-    if (order == 0) e.run(warm);
-    const int builds0 = e.neighbours().builds();
-    const auto t0 = std::chrono::steady_clock::now();
-    const double c0 = process_cpu_seconds();
-    e.run(steps);
-    const double wall =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const double cpu = process_cpu_seconds() - c0;
-    e.sync_contacts();
+    const protocol::PeerTiming t = protocol::run_peer_benchmark(q, p, warm, steps);
     std::printf("phi: %.6f\npressure: %.6f\ncontacts: %zu\nbuilds: %d\nwall: %.3f s\n", p.phi(),
-                e.last_stress().pressure(), p.contacts.size(), e.neighbours().builds() - builds0,
-                wall);
+                t.pressure, p.contacts.size(), t.builds, t.wall_s);
     // A digest of the final positions' bits: equal across thread counts (the force sums are
     // gathered in a fixed order), so `iso-compress ... 1` and `... 2` must print the same.
-    std::uint64_t digest = 1469598103934665603ull;
-    for (const Vec3& x : p.r)
-        for (int a = 0; a < 3; ++a) {
-            std::uint64_t b = 0;
-            std::memcpy(&b, &x[a], sizeof b);
-            digest = (digest ^ b) * 1099511628211ull;
-        }
-    std::printf("digest: %016llx\n", static_cast<unsigned long long>(digest));
+    std::printf("digest: %016llx\n",
+                static_cast<unsigned long long>(protocol::positions_digest(p)));
     const double work = static_cast<double>(n) * static_cast<double>(steps);
     // On a shared machine the CPU-time rate (per thread) is the steadier figure.
-    std::printf("cpu: %.3f s\natom-steps/s per cpu-second: %.4g\n", cpu, work * threads / cpu);
-    std::printf("atom-steps/s: %.4g\n", work / wall);
+    std::printf("cpu: %.3f s\natom-steps/s per cpu-second: %.4g\n", t.cpu_s,
+                work * threads / t.cpu_s);
+    std::printf("atom-steps/s: %.4g\n", work / t.wall_s);
     return 0;
 }
 

@@ -9,3 +9,5 @@ granpack_add_test(test_pressure_path ${CMAKE_CURRENT_SOURCE_DIR}/test_pressure_p
                   LIBS granpack_protocol granpack_io)
 granpack_add_test(test_moduli_check ${CMAKE_CURRENT_SOURCE_DIR}/test_moduli_check.cpp
                   LIBS granpack_protocol)
+granpack_add_test(test_peer_benchmark ${CMAKE_CURRENT_SOURCE_DIR}/test_peer_benchmark.cpp
+                  LIBS granpack_protocol)

@@ -6,12 +6,12 @@
 #include "cli/summary.hpp"
 #include "edmd/stages.hpp"
 #include "geometry/lattice.hpp"
-#include "geometry/renumber.hpp"
 #include "io/formats.hpp"
 #include "io/packing_file.hpp"
 #include "md/engine.hpp"
 #include "md/equilibrium.hpp"
 #include "protocol/divalent_test.hpp"
+#include "protocol/peer_benchmark.hpp"
 #include "protocol/recipe.hpp"
 #include "protocol/treatment2.hpp"
 #include "rigidity/rigidity.hpp"
@@ -69,7 +69,7 @@ struct BenchArgs {
     long steps = 20000;
     int threads = 1;
     double skin = 0.1;
-    long renumber_interval = protocol::RecipeParams{}.renumber_interval;
+    int renumber_interval = protocol::RecipeParams{}.renumber_interval;
     double phi = 0.45;
     long collisions = 2000000;
     std::uint64_t seed = 1;
@@ -420,58 +420,21 @@ int run_bench_edmd() {
 
 int run_bench_iso_compress() {
     const auto& a = bench_args;
-    int k = 0;
     try {
-        k = fcc_cells_for(a.n);
+        fcc_cells_for(a.n);
     } catch (const std::invalid_argument& e) {
         throw UsageError(std::string("--n: ") + e.what());
     }
-    // The system of shared/bench/lammps_iso_compress.in: FCC at 0.45, kT = 1, mu = 0.3,
-    // nu = 0.3, Et = 7.70e6 (kappa = 39000), dt = 2.5e-4, P = 1.
-    Packing p = fcc_lattice(k, 0.45, 1.0, 4928459);
-    p.material.kappa = std::cbrt(7.70e6 * 7.70e6);
-    p.material.nu = 0.3;
-    p.material.mu = 0.3;
-    p.material.zeta = 0.98;
-    md::Options mo;
-    mo.dt = 2.5e-4;
-    mo.skin = a.skin;
-    mo.threads = a.threads;
-    // As equilibrate runs (parameters.def, renumber_interval) and LAMMPS sorts its atoms
-    // (atom_modify sort, every 1000 steps by default): the spheres renumbered in bins of the
-    // cell every renumber_interval steps, the engine made anew; that work is timed too.
-    std::optional<md::Engine> engine;
-    engine.emplace(p, mo);
-    long done = 0, renumbered = -1;
-    int builds = 0;
-    auto run = [&](long steps) {
-        const long every = a.renumber_interval;
-        while (steps > 0) {
-            if (every > 0 && done % every == 0 && done != renumbered) {
-                engine->sync_contacts();
-                builds += engine->neighbours().builds();
-                renumber(p, spatial_order(p));
-                engine.emplace(p, mo);
-                renumbered = done;
-            }
-            const long chunk = every > 0 ? std::min(steps, every - done % every) : steps;
-            engine->run(chunk);
-            steps -= chunk;
-            done += chunk;
-        }
-    };
-    run(a.warm);
-    const int builds0 = builds + engine->neighbours().builds();
-    const auto t0 = std::chrono::steady_clock::now();
-    run(a.steps);
-    const double wall =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    engine->sync_contacts();
+    // The system of bench/lammps_iso_compress.in (protocol/peer_benchmark.hpp).
+    const protocol::RecipeParams q =
+        protocol::peer_params(a.n, a.threads, a.skin, a.renumber_interval);
+    Packing p = protocol::peer_gas(q);
+    const protocol::PeerTiming t = protocol::run_peer_benchmark(q, p, a.warm, a.steps);
     fmt::print("n: {}\nthreads: {}\nphi: {:.4f}\npressure: {:.4f}\ncontacts: {}\n", a.n, a.threads,
-               p.phi(), engine->last_stress().pressure(), p.contacts.size());
-    fmt::print("neighbour builds in timed phase: {}\nwall: {:.3f} s\n",
-               builds + engine->neighbours().builds() - builds0, wall);
-    fmt::print("atom-steps/s: {:.4g}\n", static_cast<double>(a.n) * a.steps / wall);
+               p.phi(), t.pressure, p.contacts.size());
+    fmt::print("neighbour builds in timed phase: {}\nwall: {:.3f} s\n", t.builds, t.wall_s);
+    fmt::print("atom-steps/s: {:.4g}\n", static_cast<double>(a.n) * a.steps / t.wall_s);
+    fmt::print("digest: {:016x}\n", protocol::positions_digest(p));
     return 0;
 }
 

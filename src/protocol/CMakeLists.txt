@@ -37,7 +37,7 @@ ${stage_refs}    };
 } // namespace granpack::protocol
 ")
 
-add_library(granpack_protocol STATIC recipe.cpp parameters.cpp stage.cpp divalent_test.cpp
+add_library(granpack_protocol STATIC recipe.cpp parameters.cpp stage.cpp divalent_test.cpp peer_benchmark.cpp
             treatment2.cpp moduli_check.cpp ${GRANPACK_STAGE_FILES} ${CMAKE_CURRENT_BINARY_DIR}/stage_list.cpp ${embedded})
 target_link_libraries(granpack_protocol PUBLIC granpack_md granpack_edmd granpack_rigidity nlohmann_json::nlohmann_json
                       PRIVATE PkgConfig::TOMLPP)
