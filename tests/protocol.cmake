@@ -20,3 +20,5 @@ granpack_add_test(test_moduli_check ${CMAKE_CURRENT_SOURCE_DIR}/test_moduli_chec
 add_executable(regen_docs ${CMAKE_CURRENT_SOURCE_DIR}/regen_docs.cpp)
 target_link_libraries(regen_docs PRIVATE granpack_protocol)
 target_compile_definitions(regen_docs PRIVATE GRANPACK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+granpack_add_test(test_peer_benchmark ${CMAKE_CURRENT_SOURCE_DIR}/test_peer_benchmark.cpp
+                  LIBS granpack_protocol)
