@@ -456,7 +456,7 @@ TEST(Integrate, VectorDriftAndKickAreTheScalarLoopsBitForBit) {
             dtI[i] = dt / (0.4 * m[i] * R * R);
         }
         if (n > 8) v[5][1] = std::numeric_limits<double>::quiet_NaN();
-        // Scalar drift, as Engine::drift.
+        // Scalar drift, as Engine::Kernels::drift_scalar.
         std::vector<Vec3> r1 = r, v1 = v;
         double vmax1 = 0.0;
         for (int i = 0; i < n; ++i) {
@@ -490,8 +490,8 @@ TEST(Integrate, VectorDriftAndKickAreTheScalarLoopsBitForBit) {
         if (n > 100) {
             EXPECT_GT(wrapped, 50) << "the case should wrap positions";
         }
-        // Scalar kick, as Engine::kick, from a sum that is not zero (and a finite speed where
-        // the drift had the NaN, which would make every sum NaN).
+        // Scalar kick, as Engine::Kernels::kick_scalar, from a sum that is not zero (and a finite
+        // speed where the drift had the NaN, which would make every sum NaN).
         if (n > 8) v1[5][1] = 0.25;
         Eigen::Matrix3d acc1;
         acc1 << 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9;

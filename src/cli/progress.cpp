@@ -21,6 +21,9 @@ ProgressLine::ProgressLine(double interval_s, bool lines)
 
 void ProgressLine::operator()(const protocol::Progress& p) {
     const double min_gap = tty_ ? 0.2 : interval_s_;
+    // A new run (the next stage, or a recipe after its source) starts its clock again.
+    if (p.elapsed_s < last_ || p.stage != stage_) last_ = -1e9;
+    stage_ = p.stage;
     if (p.elapsed_s - last_ < min_gap) return;
     last_ = p.elapsed_s;
     const std::string line = fmt::format(

@@ -14,7 +14,12 @@ class ProgressLine {
     /// On a terminal the line is redrawn in place (at most 5 times a second); otherwise, or
     /// with `lines` (several progress sources on one screen), a whole line every interval_s.
     explicit ProgressLine(double interval_s = 10.0, bool lines = false);
-    ~ProgressLine() { finish(); }
+    ~ProgressLine() {
+        try {
+            finish();
+        } catch (...) { // a closed stderr must not end the program from a destructor
+        }
+    }
     ProgressLine(const ProgressLine&) = delete;
     ProgressLine& operator=(const ProgressLine&) = delete;
     void operator()(const protocol::Progress& p);
@@ -24,6 +29,7 @@ class ProgressLine {
     bool tty_;
     double interval_s_;
     double last_ = -1e9;
+    std::string stage_; ///< of the last line drawn
     bool drawn_ = false;
 };
 

@@ -26,7 +26,7 @@ struct HealthLimits {
 };
 
 /// Watches an MD run: `check` after every block of steps (it reads the packing after
-/// Engine::sync_contacts) and `run` around Engine::run. A failure throws BlowUp with the step,
+/// Dynamics::sync_contacts) and `run` around Dynamics::run. A failure throws BlowUp with the step,
 /// what went wrong, the likely cause and what to change; the caller keeps its last good
 /// checkpoint (written only after a passed check).
 class HealthMonitor {

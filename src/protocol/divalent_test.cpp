@@ -68,7 +68,7 @@ DivalentRun drive(const Packing& start, const StartContacts& s0,
     md::Modes modes;
     modes.no_new_contacts = !new_contacts;
     const auto engine = md::make_dynamics(p, md_options(rp, true), modes);
-    const md::HealthMonitor health(p, "divalent test", knobs(rp));
+    const md::HealthMonitor health(p, "divalent test", knobs(p, rp));
     const int every = std::max(1, o.check_every);
     double next_trace = 0.0;
     md::RelaxRule rule; // for the test's time, or until the sphere has rolled off

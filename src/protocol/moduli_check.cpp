@@ -115,7 +115,7 @@ Relaxed strain_and_relax(const Packing& p0, const Vec3& eps, const ModuliCheckOp
     rp.dt_factor = o.dt_factor;
     rp.threads = o.threads;
     const auto engine = md::make_dynamics(p, md_options(rp, false));
-    const md::HealthMonitor health(p, "moduli check", knobs(rp));
+    const md::HealthMonitor health(p, "moduli check", knobs(p, rp));
     md::EquilibriumThresholds thr;
     thr.force = force_tolerance;
     thr.moment = force_tolerance;

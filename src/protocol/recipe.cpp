@@ -226,6 +226,15 @@ std::string knobs(const RecipeParams& q) {
     return s.str();
 }
 
+std::string knobs(const Packing& p, const RecipeParams& numerics) {
+    RecipeParams q = numerics;
+    q.zeta = p.material.zeta;
+    q.mu = p.material.mu;
+    q.kappa = p.material.kappa;
+    q.P_kPa = p.pressure_kPa;
+    return knobs(q);
+}
+
 void require_dissipation(const RecipeParams& q, const std::string& stage) {
     // Without viscous damping, only sliding dissipates: at mu = 0 or mu = inf no contact
     // slides, energy is conserved and the kinetic criterion can never be met.
@@ -285,8 +294,8 @@ RecipeResult equilibrate_renumbered(const RecipeParams& params, Packing& p, cons
     const long limit = step_limit(params.max_time, dt, interval);
     const auto done_steps = static_cast<long>(p.progress.stage_steps);
     rule.max_steps = limit > done_steps ? limit - done_steps : 0;
-    rule.look = [&](long) {
-        p.progress.stage_steps += interval;
+    rule.look = [&](long steps) {
+        p.progress.stage_steps = static_cast<std::uint64_t>(done_steps + steps);
         res.report = md::check_equilibrium(p, params.thresholds());
         const bool met = res.report.all_met();
         // Static criteria: forces, moments, stress. The kinetic one alone can be held up by

@@ -3,7 +3,7 @@
 // transform a Packing. It may call geometry/, md/, edmd/ and analysis/, never io/ (files are
 // written by the caller through the checkpoint hook).
 #include "geometry/packing.hpp"
-#include "md/engine.hpp"
+#include "md/dynamics.hpp"
 #include "md/equilibrium.hpp"
 #include "protocol/parameters.hpp"
 
@@ -93,6 +93,9 @@ md::Options md_options(const RecipeParams& params, bool stress_control);
 /// The run's knobs of the dynamics, for the messages of a failed run ("now dt_factor = 0.1,
 /// zeta = 0.98, ...").
 std::string knobs(const RecipeParams& params);
+/// The same for a run on a packing made elsewhere: its material and pressure, the run's time
+/// step and cell mass.
+std::string knobs(const Packing& p, const RecipeParams& numerics);
 /// Throws RecipeError naming `stage` when zeta = 0 and mu is 0 or inf: no contact dissipates,
 /// so an equilibrium can never be reached (the run would only stop at max_time).
 void require_dissipation(const RecipeParams& params, const std::string& stage);
