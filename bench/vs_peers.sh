@@ -10,7 +10,8 @@
 # Usage: bench/vs_peers.sh [GRANPACK_BINARY] [THREADS] [RUNS] [STEPS]
 #   defaults: build/granpack, 1 thread, 3 runs, 20000 timed steps after WARM (40000) warm-up
 #   steps, for every code (YADE_WARM, YADE_STEPS may shorten YADE's).
-# PEERS selects peers (default "lammps liggghts yade"); LMP, LIGGGHTS, YADE name the binaries.
+# PEERS selects peers (default "lammps liggghts yade"); LMP, LIGGGHTS, YADE name the binaries,
+# LAMMPS_INPUT another LAMMPS input.
 # A peer that is not installed is skipped with a message (Debian packages lammps, liggghts,
 # yade). Every peer runs serially: one MPI rank, OMP_NUM_THREADS=THREADS (YADE -j THREADS).
 set -euo pipefail
@@ -24,6 +25,7 @@ n=4000
 yade_warm="${YADE_WARM:-$warm}"
 yade_steps="${YADE_STEPS:-$steps}"
 lmp="${LMP:-lmp}"
+lammps_input="${LAMMPS_INPUT:-$here/lammps_iso_compress.in}"
 liggghts="${LIGGGHTS:-liggghts}"
 yade="${YADE:-yade}"
 [[ -x "$gp" ]] || { echo "vs_peers.sh: granpack binary '$gp' not found or not executable" >&2; exit 2; }
@@ -31,7 +33,10 @@ yade="${YADE:-yade}"
 peers=()
 for p in ${PEERS:-lammps liggghts yade}; do
     case "$p" in
-    lammps) bin="$lmp" ;;
+    lammps)
+        bin="$lmp"
+        [[ -r "$lammps_input" ]] || { echo "vs_peers.sh: LAMMPS input '$lammps_input' not readable" >&2; exit 2; }
+        ;;
     liggghts) bin="$liggghts" ;;
     yade) bin="$yade" ;;
     *) echo "vs_peers.sh: unknown peer '$p' (lammps, liggghts, yade)" >&2; exit 2 ;;
@@ -51,7 +56,7 @@ run_peer() {
     local p="$1" phi="$2"
     case "$p" in
     lammps) # one "Performance:" line per run command; the second is the timed phase
-        OMP_NUM_THREADS="$threads" "$lmp" -in "$here/lammps_iso_compress.in" -var NSTEP "$steps" \
+        OMP_NUM_THREADS="$threads" "$lmp" -in "$lammps_input" -var NSTEP "$steps" \
             -var WARM "$warm" -log none |
             awk -v n="$n" '/^Performance:/ {k++; if (k == 2) for (i = 1; i <= NF; ++i)
                 if ($(i + 1) ~ /^timesteps\/s/) printf "%.4g\n", $i * n}' ;;

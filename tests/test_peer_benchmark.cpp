@@ -14,8 +14,8 @@ TEST(PeerBenchmark, OptionsAreTheInputsOnes) {
     const protocol::RecipeParams q = protocol::peer_params(500, 2, 0.1, 5000);
     Packing p = protocol::peer_gas(q);
     const md::Options o = protocol::peer_options(q);
-    EXPECT_EQ(o.dt, 0.0); // from dt_factor, as every run of the table
-    EXPECT_EQ(md::time_step(p, o.dt_factor), protocol::peer_dt);
+    EXPECT_EQ(o.dt, protocol::peer_dt); // the peers' step itself, derived from md_options
+    EXPECT_EQ(o.dt_factor, protocol::RecipeParams{}.dt_factor);
     EXPECT_TRUE(o.stress_control);
     EXPECT_EQ(o.cell_mass, 0.0);
     EXPECT_EQ(o.cell_mass_factor, 1.0);

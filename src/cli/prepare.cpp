@@ -22,15 +22,11 @@ protocol::Hooks display_hooks(const Display& display) {
     return hooks;
 }
 
-protocol::PackingFiles packing_files() {
-    return {[](const std::string& path) { return io::read_packing(path); },
-            [](const std::string& path, const Packing& p) { io::write_packing(path, p); }};
-}
-
 Packing prepare_to_file(const protocol::Recipe& recipe, const protocol::RecipeParams& params,
                         const std::string& out, const protocol::PrepareOptions& options,
                         const Display& display) {
-    return protocol::prepare(recipe, params, out, options, packing_files(), display_hooks(display));
+    return protocol::prepare(recipe, params, out, options, {io::read_packing, io::write_packing},
+                             display_hooks(display));
 }
 
 } // namespace granpack::cli

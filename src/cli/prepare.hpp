@@ -18,9 +18,6 @@ struct Display {
 /// hooks' copies; its line is finished before each note).
 protocol::Hooks display_hooks(const Display& display);
 
-/// The packing files of the command line: io::read_packing, io::write_packing.
-protocol::PackingFiles packing_files();
-
 /// protocol::prepare into `out` with the command line's files and display.
 Packing prepare_to_file(const protocol::Recipe& recipe, const protocol::RecipeParams& params,
                         const std::string& out, const protocol::PrepareOptions& options,

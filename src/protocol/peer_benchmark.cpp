@@ -15,24 +15,8 @@
 
 namespace granpack::protocol {
 
-namespace {
-
-/// The dt_factor for which md::time_step(p, factor) is dt: dt over the factor-1 step, moved by
-/// one ulp at a time when the product rounds off dt (so the engine steps exactly dt, as the
-/// peers do).
-double dt_factor_for(const Packing& p, double dt) {
-    double f = dt / md::time_step(p, 1.0);
-    for (int i = 0; i < 8; ++i) {
-        const double got = md::time_step(p, f);
-        if (got == dt) break;
-        f = std::nextafter(f, got < dt ? std::numeric_limits<double>::infinity() : 0.0);
-    }
-    return f;
-}
-
-} // namespace
-
 RecipeParams peer_params(int n, int threads, double skin, int renumber_interval) {
+    fcc_cells_for(n); // refuses an n that is not 4 k^3, naming it
     RecipeParams q;
     q.n = n;
     q.seed = peer_seed;
@@ -46,7 +30,6 @@ RecipeParams peer_params(int n, int threads, double skin, int renumber_interval)
     q.skin = skin;
     q.threads = threads;
     q.renumber_interval = renumber_interval;
-    q.dt_factor = dt_factor_for(peer_gas(q), peer_dt);
     return q;
 }
 
@@ -57,7 +40,9 @@ Packing peer_gas(const RecipeParams& params) {
 }
 
 md::Options peer_options(const RecipeParams& params) {
-    return md_options(params, true);
+    md::Options o = md_options(params, true);
+    o.dt = peer_dt; // the peers' time step itself, not one derived from the contact stiffness
+    return o;
 }
 
 PeerTiming run_peer_benchmark(const RecipeParams& params, Packing& p, long warm, long steps) {

@@ -20,9 +20,9 @@ inline constexpr std::uint64_t peer_seed = 4928459;
 /// The run parameters of the benchmark with n = 4 k^3 spheres: the inputs' material (mu = 0.3,
 /// nu = 0.3, Et = 7.70e6 in units of P, i.e. kappa = 39000; zeta = 0.98, the paper's normal
 /// damping where LAMMPS has Tsuji's), the seed above, the cell mass M = the total particle mass
-/// (cell_mass = 0, cell_mass_factor = 1), no strain-rate cap (I_max = -1), and the dt_factor
-/// that makes md::time_step give peer_dt exactly; skin, threads and renumber_interval as
-/// given. Throws std::invalid_argument when n is not 4 k^3.
+/// (cell_mass = 0, cell_mass_factor = 1), no strain-rate cap (I_max = -1); skin, threads and
+/// renumber_interval as given (peer_options sets the time step to peer_dt). Throws
+/// std::invalid_argument when n is not 4 k^3.
 RecipeParams peer_params(int n, int threads, double skin, int renumber_interval);
 
 /// The start: params.n spheres of diameter 1 on an FCC lattice at Phi = 0.45 with Maxwell

@@ -615,9 +615,7 @@ packing and {"equilibrium": criteria, "wall_s", "md_steps", "max_strain_rate"}.)
             po.from = from_file.value_or("");
             po.fresh = !resume;
             po.checkpoint_s = checkpoint_s;
-            const protocol::PackingFiles files{
-                [](const std::string& path) { return io::read_packing(path); },
-                [](const std::string& path, const Packing& q) { io::write_packing(path, q); }};
+            const protocol::PackingFiles files{io::read_packing, io::write_packing};
             PyPacking r;
             try {
                 const protocol::Hooks hooks = hooks_for(progress);

@@ -48,9 +48,7 @@ Packing prepare_sample(const protocol::Recipe& rec, const protocol::RecipeParams
     po.label = s.label;
     po.replace_stale = true;
     po.from = from;
-    const protocol::PackingFiles files{
-        [](const std::string& path) { return io::read_packing(path); },
-        [](const std::string& path, const Packing& q) { io::write_packing(path, q); }};
+    const protocol::PackingFiles files{io::read_packing, io::write_packing};
     return protocol::prepare(rec, par, s.file, po, files,
                              work.display ? work.display(shared) : protocol::Hooks{});
 }
