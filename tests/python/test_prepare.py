@@ -92,6 +92,15 @@ def main():
         check("other parameters" in str(e), "the refusal says why: %s" % e)
     fresh = granpack.prepare("D", out, resume=False, **small)
     check(same_state(fresh, whole), "resume=False starts over and gives the same bits")
+    # Bad arguments are refused naming them, before any work.
+    for bad, word in ((dict(checkpoint_s=-1.0), "checkpoint_s"), (dict(n=100), "'n'"),
+                      (dict(dt_factor=0.0), "dt_factor")):
+        try:
+            granpack.prepare("D", os.path.join(work, "bad.h5"), **dict(small, **bad))
+            raise AssertionError("accepted %s" % bad)
+        except ValueError as e:
+            check(word in str(e), "the refusal names %s: %s" % (word, e))
+    check(not os.path.exists(os.path.join(work, "bad.h5")), "nothing written for a bad call")
     print("python prepare: C from A, resume bit for bit: ok")
 
 
